@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.16)
+project(pdlvo VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+# Never -march=native: Debian's Ceres and PCL are built without it and Eigen's
+# alignment assumptions would then differ between us and them.
+add_compile_options(-Wall -Wextra)
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Ceres 2.1 REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+# Nothing here needs VTK; Debian's PCL config would otherwise search it (and MPI).
+set(CMAKE_DISABLE_FIND_PACKAGE_VTK ON)
+find_package(PCL 1.10 REQUIRED COMPONENTS common io kdtree filters registration)
+find_package(gflags REQUIRED)
+find_package(glog REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+
+# Where tests and benchmarks find the read-only shared data and the project's data.
+set(PDLVO_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Read-only shared data")
+set(PDLVO_DATA_DIR "${CMAKE_SOURCE_DIR}/data")
+
+add_subdirectory(src/core)
+add_subdirectory(tools)
+
+include(CTest)
+if(BUILD_TESTING)
+  enable_testing()
+  include(GoogleTest)
+  add_subdirectory(test)
+endif()
+
+add_subdirectory(bench)

@@ -1,0 +1,1 @@
+# Benchmarks: built by default, never run by ctest. Run them by hand (README).

@@ -1,0 +1,23 @@
+add_library(pdlvo_core
+  se3.cc
+  pose_manifold.cc
+  pinhole_camera.cc
+  rig.cc
+  ncamera_import.cc
+  yaml_util.cc
+  image.cc
+  image_pyramid.cc
+  lidar_scan_io.cc
+  sequence.cc
+  trajectory_io.cc
+  trajectory_association.cc
+  umeyama.cc
+  trajectory_metrics.cc
+)
+target_include_directories(pdlvo_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(pdlvo_core
+  PUBLIC Eigen3::Eigen Ceres::ceres ${OpenCV_LIBS}
+  PRIVATE yaml-cpp ${PCL_LIBRARIES})
+target_include_directories(pdlvo_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_include_directories(pdlvo_core SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
+target_compile_definitions(pdlvo_core PUBLIC ${PCL_DEFINITIONS})

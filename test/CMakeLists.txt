@@ -1,0 +1,16 @@
+# pdlvo_add_gtest(<name> SOURCES <files...> LIBS <targets...>)
+function(pdlvo_add_gtest name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/test)
+  target_compile_definitions(${name} PRIVATE
+    PDLVO_SHARED_DIR="${PDLVO_SHARED_DIR}"
+    PDLVO_DATA_DIR="${PDLVO_DATA_DIR}"
+    PDLVO_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test_bin)
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(tools)

@@ -1,0 +1,2 @@
+pdlvo_add_gtest(test_pdlvo_eval SOURCES test_pdlvo_eval.cc LIBS pdlvo_core)
+add_dependencies(test_pdlvo_eval pdlvo_eval)
