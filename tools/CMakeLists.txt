@@ -1,2 +1,8 @@
+add_library(pdlvo_tool_common STATIC tool_common.cc)
+target_link_libraries(pdlvo_tool_common PUBLIC pdlvo_core gflags)
+
 add_executable(pdlvo_eval pdlvo_eval.cc)
-target_link_libraries(pdlvo_eval PRIVATE pdlvo_core gflags)
+target_link_libraries(pdlvo_eval PRIVATE pdlvo_tool_common)
+
+add_executable(pdlvo_import_rig pdlvo_import_rig.cc)
+target_link_libraries(pdlvo_import_rig PRIVATE pdlvo_tool_common)

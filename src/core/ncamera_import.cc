@@ -1,1 +1,81 @@
-// placeholder
+#include "core/ncamera_import.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include "core/errors.h"
+#include "core/yaml_util.h"
+
+namespace pdlvo {
+namespace {
+
+// An ncamera matrix: {rows: R, cols: C, data: [R*C numbers, row-major]}.
+std::vector<double> ReadMatrix(const YAML::Node& node, int rows, int cols, const std::string& where) {
+  if (!node || !node.IsMap()) throw InputError(where + ": missing matrix");
+  StrictYamlMap map(node, where);
+  if (map.GetInt("rows") != rows || map.GetInt("cols") != cols)
+    throw InputError(where + ": expected a " + std::to_string(rows) + "x" + std::to_string(cols) + " matrix");
+  std::vector<double> data = map.GetDoubles("data", rows * cols);
+  map.RejectUnknownKeys();
+  return data;
+}
+
+RigCamera ReadNCamera(const YAML::Node& entry, int index, const std::string& path) {
+  const std::string where = path + ": cameras[" + std::to_string(index) + "]";
+  if (!entry.IsMap() || !entry["camera"]) throw InputError(where + ": missing 'camera'");
+  const YAML::Node cam = entry["camera"];
+  const std::string type = cam["type"] ? cam["type"].as<std::string>() : "";
+  if (type != "pinhole") throw InputError(where + ": camera type '" + type + "' is not supported (pinhole only)");
+  if (const YAML::Node distortion = cam["distortion"]) {
+    const YAML::Node params = distortion["parameters"];
+    if (params && params["data"]) {
+      for (const YAML::Node& v : params["data"]) {
+        if (v.as<double>() != 0.0) throw InputError(where + ": non-zero distortion is not supported");
+      }
+    }
+  }
+  RigCamera out;
+  try {
+    out.intrinsics.width = cam["image_width"].as<int>();
+    out.intrinsics.height = cam["image_height"].as<int>();
+  } catch (const YAML::Exception&) {
+    throw InputError(where + ": missing or bad image_width/image_height");
+  }
+  const std::vector<double> k = ReadMatrix(cam["intrinsics"], 4, 1, where + ": intrinsics");
+  out.intrinsics.fx = k[0];
+  out.intrinsics.fy = k[1];
+  out.intrinsics.cx = k[2];
+  out.intrinsics.cy = k[3];
+  if (out.intrinsics.width <= 0 || out.intrinsics.height <= 0 || k[0] <= 0 || k[1] <= 0)
+    throw InputError(where + ": non-positive image size or focal length");
+  const Eigen::Isometry3d T_body_cam =
+      RigidTransformFromRowMajor(ReadMatrix(entry["T_B_C"], 4, 4, where + ": T_B_C"), where + ": T_B_C");
+  out.T_cam_body = T_body_cam.inverse();
+  return out;
+}
+
+}  // namespace
+
+Rig ImportNCameraYaml(const std::string& path, const NCameraImportOptions& options) {
+  const YAML::Node root = LoadYamlFile(path);
+  const YAML::Node cameras = root["cameras"];
+  if (!cameras || !cameras.IsSequence() || cameras.size() == 0)
+    throw FileError(path, "no 'cameras' list");
+  std::vector<int> indices = options.camera_indices;
+  if (indices.empty()) {
+    for (std::size_t i = 0; i < cameras.size(); ++i) indices.push_back(static_cast<int>(i));
+  }
+  Rig rig;
+  rig.T_body_lidar = options.T_body_lidar;
+  rig.description = options.description;
+  for (int index : indices) {
+    if (index < 0 || index >= static_cast<int>(cameras.size()))
+      throw FileError(path, "camera index " + std::to_string(index) + " does not exist (the file has " +
+                                std::to_string(cameras.size()) + ")");
+    RigCamera cam = ReadNCamera(cameras[index], index, path);
+    cam.name = options.name_prefix + std::to_string(index);
+    rig.cameras.push_back(std::move(cam));
+  }
+  return rig;
+}
+
+}  // namespace pdlvo

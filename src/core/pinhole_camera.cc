@@ -1,1 +1,54 @@
-// placeholder
+#include "core/pinhole_camera.h"
+
+#include <glog/logging.h>
+
+namespace pdlvo {
+
+Eigen::Matrix<double, 2, 3> PinholeCamera::ProjectJacobian(const Eigen::Vector3d& p) const {
+  const double inv_z = 1.0 / p.z();
+  const double inv_z2 = inv_z * inv_z;
+  Eigen::Matrix<double, 2, 3> J;
+  J << fx * inv_z, 0.0, -fx * p.x() * inv_z2,  //
+      0.0, fy * inv_z, -fy * p.y() * inv_z2;
+  return J;
+}
+
+Eigen::Vector3d PinholeCamera::Unproject(const Eigen::Vector2d& uv, double depth) const {
+  return {depth * (uv.x() - cx) / fx, depth * (uv.y() - cy) / fy, depth};
+}
+
+bool PinholeCamera::IsInside(const Eigen::Vector2d& uv, double border) const {
+  return uv.x() >= border && uv.y() >= border && uv.x() <= width - 1 - border &&
+         uv.y() <= height - 1 - border;
+}
+
+PinholeCamera PinholeCamera::AtLevel(int level) const {
+  CHECK_GE(level, 0);
+  const double s = 1.0 / static_cast<double>(1 << level);
+  PinholeCamera c;
+  c.width = width >> level;
+  c.height = height >> level;
+  c.fx = fx * s;
+  c.fy = fy * s;
+  c.cx = (cx + 0.5) * s - 0.5;
+  c.cy = (cy + 0.5) * s - 0.5;
+  return c;
+}
+
+Eigen::Vector2d PinholeCamera::ToLevel(const Eigen::Vector2d& uv0, int level) {
+  const double s = 1.0 / static_cast<double>(1 << level);
+  return (uv0.array() + 0.5) * s - 0.5;
+}
+
+Eigen::Vector2d PinholeCamera::FromLevel(const Eigen::Vector2d& uvk, int level) {
+  const double s = static_cast<double>(1 << level);
+  return (uvk.array() + 0.5) * s - 0.5;
+}
+
+Eigen::Matrix3d PinholeCamera::K() const {
+  Eigen::Matrix3d k;
+  k << fx, 0.0, cx, 0.0, fy, cy, 0.0, 0.0, 1.0;
+  return k;
+}
+
+}  // namespace pdlvo

@@ -1,1 +1,115 @@
-// placeholder
+#include "core/yaml_util.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace pdlvo {
+
+YAML::Node LoadYamlFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw FileError(path, "cannot open file");
+  try {
+    return YAML::Load(in);
+  } catch (const YAML::Exception& e) {
+    throw FileError(path, std::string("YAML syntax error: ") + e.what());
+  }
+}
+
+StrictYamlMap::StrictYamlMap(const YAML::Node& node, std::string where)
+    : node_(node), where_(std::move(where)) {
+  if (!node_.IsMap()) throw InputError(where_ + ": expected a map of keys");
+}
+
+bool StrictYamlMap::Has(const std::string& key) const { return static_cast<bool>(node_[key]); }
+
+YAML::Node StrictYamlMap::Required(const std::string& key) {
+  const YAML::Node value = node_[key];
+  if (!value) throw InputError(where_ + ": missing key '" + key + "'");
+  used_.insert(key);
+  return value;
+}
+
+YAML::Node StrictYamlMap::GetNode(const std::string& key) { return Required(key); }
+
+double StrictYamlMap::GetDouble(const std::string& key) {
+  const YAML::Node value = Required(key);
+  double v;
+  try {
+    v = value.as<double>();
+  } catch (const YAML::Exception&) {
+    throw InputError(where_ + ": key '" + key + "' is not a number");
+  }
+  if (!std::isfinite(v)) throw InputError(where_ + ": key '" + key + "' is not finite");
+  return v;
+}
+
+double StrictYamlMap::GetDouble(const std::string& key, double default_value) {
+  return Has(key) ? GetDouble(key) : default_value;
+}
+
+int StrictYamlMap::GetInt(const std::string& key) {
+  const YAML::Node value = Required(key);
+  try {
+    return value.as<int>();
+  } catch (const YAML::Exception&) {
+    throw InputError(where_ + ": key '" + key + "' is not an integer");
+  }
+}
+
+int StrictYamlMap::GetInt(const std::string& key, int default_value) {
+  return Has(key) ? GetInt(key) : default_value;
+}
+
+std::string StrictYamlMap::GetString(const std::string& key) {
+  const YAML::Node value = Required(key);
+  if (!value.IsScalar()) throw InputError(where_ + ": key '" + key + "' is not a string");
+  return value.as<std::string>();
+}
+
+std::string StrictYamlMap::GetString(const std::string& key, const std::string& default_value) {
+  return Has(key) ? GetString(key) : default_value;
+}
+
+bool StrictYamlMap::GetBool(const std::string& key, bool default_value) {
+  if (!Has(key)) return default_value;
+  const YAML::Node value = Required(key);
+  try {
+    return value.as<bool>();
+  } catch (const YAML::Exception&) {
+    throw InputError(where_ + ": key '" + key + "' is not true/false");
+  }
+}
+
+std::vector<double> StrictYamlMap::GetDoubles(const std::string& key, int count) {
+  const YAML::Node value = Required(key);
+  if (!value.IsSequence()) throw InputError(where_ + ": key '" + key + "' is not a list of numbers");
+  if (count >= 0 && static_cast<int>(value.size()) != count) {
+    std::ostringstream msg;
+    msg << where_ << ": key '" << key << "' has " << value.size() << " numbers, expected " << count;
+    throw InputError(msg.str());
+  }
+  std::vector<double> out;
+  for (const YAML::Node& item : value) {
+    double v;
+    try {
+      v = item.as<double>();
+    } catch (const YAML::Exception&) {
+      throw InputError(where_ + ": key '" + key + "' holds a value that is not a number");
+    }
+    if (!std::isfinite(v)) throw InputError(where_ + ": key '" + key + "' holds a value that is not finite");
+    out.push_back(v);
+  }
+  return out;
+}
+
+void StrictYamlMap::RejectUnknownKeys() const {
+  std::string unknown;
+  for (const auto& item : node_) {
+    const std::string key = item.first.as<std::string>();
+    if (!used_.count(key)) unknown += (unknown.empty() ? "'" : ", '") + key + "'";
+  }
+  if (!unknown.empty()) throw InputError(where_ + ": unknown key(s) " + unknown);
+}
+
+}  // namespace pdlvo

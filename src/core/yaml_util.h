@@ -1,0 +1,49 @@
+#pragma once
+// Strict reading of YAML files: every error names the file and the key, and
+// keys nobody asked for are errors (a typo in a config must not pass silently).
+#include <yaml-cpp/yaml.h>
+
+#include <set>
+#include <string>
+#include <vector>
+
+#include "core/errors.h"
+
+namespace pdlvo {
+
+// Parses a whole file; a missing file or a syntax error raises InputError.
+YAML::Node LoadYamlFile(const std::string& path);
+
+// A YAML map whose keys are consumed one by one. `where` names the file and the
+// position inside it (e.g. "rig.yaml: cameras[2]") for error messages.
+class StrictYamlMap {
+ public:
+  StrictYamlMap(const YAML::Node& node, std::string where);
+
+  bool Has(const std::string& key) const;
+  const std::string& where() const { return where_; }
+
+  double GetDouble(const std::string& key);  // finite, else an error
+  double GetDouble(const std::string& key, double default_value);
+  int GetInt(const std::string& key);
+  int GetInt(const std::string& key, int default_value);
+  std::string GetString(const std::string& key);
+  std::string GetString(const std::string& key, const std::string& default_value);
+  bool GetBool(const std::string& key, bool default_value);
+  // A flat sequence of `count` finite numbers (count < 0: any length).
+  std::vector<double> GetDoubles(const std::string& key, int count = -1);
+  // The raw node of a key (marks it as used); an error if missing.
+  YAML::Node GetNode(const std::string& key);
+
+  // Raises InputError listing the keys that were never asked for.
+  void RejectUnknownKeys() const;
+
+ private:
+  YAML::Node Required(const std::string& key);
+
+  YAML::Node node_;
+  std::string where_;
+  std::set<std::string> used_;
+};
+
+}  // namespace pdlvo

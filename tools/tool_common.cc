@@ -1,0 +1,97 @@
+#include "tool_common.h"
+
+#include <gflags/gflags.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <sstream>
+
+#include "core/errors.h"
+
+// gflags defines these in its own library.
+DECLARE_bool(help);
+DECLARE_bool(helpshort);
+
+namespace pdlvo::tools {
+namespace {
+
+std::vector<std::string> SplitCommas(const std::string& text) {
+  std::vector<std::string> items;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) items.push_back(item);
+  return items;
+}
+
+}  // namespace
+
+void ParseFlags(int* argc, char*** argv, const std::string& usage, const char* source_file) {
+  gflags::SetUsageMessage(usage);
+  gflags::ParseCommandLineNonHelpFlags(argc, argv, /*remove_flags=*/true);
+  if (FLAGS_help || FLAGS_helpshort) {
+    std::cout << usage << "\n\nFlags:\n";
+    std::vector<gflags::CommandLineFlagInfo> flags;
+    gflags::GetAllFlags(&flags);
+    for (const auto& flag : flags) {
+      if (flag.filename == source_file) std::cout << gflags::DescribeOneFlag(flag);
+    }
+    std::exit(0);
+  }
+  gflags::HandleCommandLineHelpFlags();  // --version and friends
+  if (*argc > 1) {
+    std::cerr << (*argv)[0] << ": error: unexpected argument '" << (*argv)[1] << "' (see --help)\n";
+    std::exit(1);
+  }
+}
+
+int RunTool(const std::string& tool, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const std::exception& e) {
+    std::string message = e.what();
+    for (char& c : message) {
+      if (c == '\n') c = ' ';
+    }
+    std::cerr << tool << ": error: " << message << "\n";
+    return 1;
+  }
+}
+
+std::vector<int> ParseIntList(const std::string& text, const std::string& flag) {
+  std::vector<int> out;
+  for (const std::string& item : SplitCommas(text)) {
+    std::size_t used = 0;
+    int value = 0;
+    try {
+      value = std::stoi(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size())
+      throw InputError("--" + flag + ": '" + item + "' is not an integer (expected e.g. 1,2,3)");
+    out.push_back(value);
+  }
+  if (out.empty()) throw InputError("--" + flag + ": empty list");
+  return out;
+}
+
+std::vector<double> ParseDoubleList(const std::string& text, const std::string& flag) {
+  std::vector<double> out;
+  for (const std::string& item : SplitCommas(text)) {
+    std::size_t used = 0;
+    double value = 0;
+    try {
+      value = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size() || !std::isfinite(value))
+      throw InputError("--" + flag + ": '" + item + "' is not a finite number");
+    out.push_back(value);
+  }
+  if (out.empty()) throw InputError("--" + flag + ": empty list");
+  return out;
+}
+
+}  // namespace pdlvo::tools

@@ -1,0 +1,23 @@
+#pragma once
+// What every pdlvo command-line tool shares: flag parsing with a --help that
+// lists only the tool's own flags, and one-line errors with exit status 1.
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace pdlvo::tools {
+
+// Parses flags. `usage` is the tool's description; `source_file` (pass
+// __FILE__) selects the flags that --help lists. Unknown flags are an error
+// (exit 1). --help prints and exits 0.
+void ParseFlags(int* argc, char*** argv, const std::string& usage, const char* source_file);
+
+// Runs `body`, turning any exception into "<tool>: error: <message>" on one
+// line of stderr and exit status 1.
+int RunTool(const std::string& tool, const std::function<int()>& body);
+
+// "1,2,5" -> {1, 2, 5}; raises InputError naming `flag` on anything else.
+std::vector<int> ParseIntList(const std::string& text, const std::string& flag);
+std::vector<double> ParseDoubleList(const std::string& text, const std::string& flag);
+
+}  // namespace pdlvo::tools
