@@ -1,0 +1,27 @@
+#pragma once
+// Grayscale float images (intensities 0..255) on OpenCV matrices.
+#include <opencv2/core.hpp>
+
+#include <string>
+
+namespace pdlvo {
+
+using ImageF = cv::Mat1f;
+
+// Reads an image file as 8-bit grayscale and converts it to float. Colour images
+// are converted to gray; 16-bit images are an error. Raises InputError naming
+// the file when it is missing or cannot be decoded.
+ImageF ReadGrayImage(const std::string& path);
+
+// Float intensities -> 8-bit with rounding and saturation at 0 and 255.
+cv::Mat1b ToGray8(const ImageF& image);
+ImageF ToFloat(const cv::Mat1b& image);
+
+// Writes an 8-bit PNG (rounded and saturated); raises InputError on failure.
+void WriteGrayPng(const ImageF& image, const std::string& path);
+
+// Central-difference gradients (one-sided at the border), in intensity units
+// per pixel.
+void ComputeGradients(const ImageF& image, ImageF* gx, ImageF* gy);
+
+}  // namespace pdlvo
