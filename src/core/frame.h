@@ -1,0 +1,19 @@
+#pragma once
+// One time step of a recording: an image per rig camera and a LiDAR sweep.
+#include <vector>
+
+#include "core/image.h"
+#include "core/lidar_scan.h"
+
+namespace pdlvo {
+
+struct Frame {
+  int index = 0;
+  double timestamp = 0.0;  // seconds
+  // One image per rig camera, in rig order, float intensities 0..255. An empty
+  // image means the camera has no image in this frame.
+  std::vector<ImageF> images;
+  LidarScan scan;  // in the LiDAR frame
+};
+
+}  // namespace pdlvo

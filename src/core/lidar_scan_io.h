@@ -1,0 +1,18 @@
+#pragma once
+// PCD files of LiDAR scans (DESIGN.md 5.1): binary, float fields x y z intensity
+// and optionally t. Reading also accepts ASCII and binary_compressed PCD.
+#include <string>
+
+#include "core/lidar_scan.h"
+
+namespace pdlvo {
+
+// Raises InputError naming the file on a missing, truncated or malformed file,
+// on missing or non-float32 x/y/z/intensity fields and on NaN or inf
+// coordinates in a cloud that says it is dense.
+LidarScan ReadPcdScan(const std::string& path);
+
+// Binary PCD; the field t is written when the scan has times.
+void WritePcdScan(const LidarScan& scan, const std::string& path);
+
+}  // namespace pdlvo

@@ -1,0 +1,72 @@
+#pragma once
+// Reader and writer of the pdlvo sequence format (DESIGN.md 5.1):
+//   <dir>/rig.yaml, <dir>/frames.csv (header "index,timestamp"),
+//   <dir>/cam<i>/<index:06d>.png, <dir>/lidar/<index:06d>.pcd,
+//   optional <dir>/groundtruth.tum and <dir>/meta.yaml.
+#include <fstream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/frame.h"
+#include "core/rig.h"
+#include "core/trajectory.h"
+
+namespace pdlvo {
+
+struct FrameStamp {
+  int index = 0;
+  double timestamp = 0.0;
+};
+
+// Reads frames.csv; raises InputError naming the file and line on a wrong
+// header, a malformed row, non-increasing indices or timestamps.
+std::vector<FrameStamp> ReadFramesCsv(const std::string& path);
+
+class SequenceReader {
+ public:
+  // Reads rig.yaml, frames.csv and, when present, groundtruth.tum. Raises
+  // InputError when the folder or a required file is missing or bad.
+  explicit SequenceReader(const std::string& dir);
+
+  const std::string& dir() const { return dir_; }
+  const Rig& rig() const { return rig_; }
+  int num_frames() const { return static_cast<int>(stamps_.size()); }
+  const std::vector<FrameStamp>& stamps() const { return stamps_; }
+  const std::optional<Trajectory>& ground_truth() const { return ground_truth_; }
+
+  std::string ImagePath(int camera, int frame_index) const;
+  std::string ScanPath(int frame_index) const;
+
+  // Loads frame number i (0-based position in frames.csv, not its index).
+  // Raises InputError on a missing or corrupt file or an image whose size does
+  // not match the rig.
+  Frame ReadFrame(int i) const;
+
+ private:
+  std::string dir_;
+  Rig rig_;
+  std::vector<FrameStamp> stamps_;
+  std::optional<Trajectory> ground_truth_;
+};
+
+class SequenceWriter {
+ public:
+  // Creates the folder (and parents) and writes rig.yaml and the frames.csv
+  // header. Frames are appended, frames.csv flushed row by row.
+  SequenceWriter(const std::string& dir, const Rig& rig);
+
+  // Writes the frame's images (8-bit PNG) and scan, then its frames.csv row.
+  // Indices and timestamps must increase; image sizes must match the rig.
+  void WriteFrame(const Frame& frame);
+
+  const std::string& dir() const { return dir_; }
+
+ private:
+  std::string dir_;
+  Rig rig_;
+  std::ofstream frames_csv_;
+  std::optional<FrameStamp> last_;
+};
+
+}  // namespace pdlvo
