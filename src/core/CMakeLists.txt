@@ -17,7 +17,7 @@ add_library(pdlvo_core
 target_include_directories(pdlvo_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(pdlvo_core
   PUBLIC Eigen3::Eigen Ceres::ceres ${OpenCV_LIBS}
-  PRIVATE yaml-cpp ${PCL_LIBRARIES})
+  PUBLIC yaml-cpp ${PCL_LIBRARIES} glog::glog)
 target_include_directories(pdlvo_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_include_directories(pdlvo_core SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
 target_compile_definitions(pdlvo_core PUBLIC ${PCL_DEFINITIONS})
