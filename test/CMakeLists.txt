@@ -13,4 +13,5 @@ function(pdlvo_add_gtest name)
 endfunction()
 
 add_subdirectory(core)
+add_subdirectory(factors)
 add_subdirectory(tools)

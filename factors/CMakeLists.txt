@@ -1,0 +1,6 @@
+add_library(pdlvo_factors
+  loss_factory.cc
+  marginalization_prior.cc
+)
+target_include_directories(pdlvo_factors PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(pdlvo_factors PUBLIC pdlvo_core Ceres::ceres)

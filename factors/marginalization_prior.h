@@ -1,0 +1,50 @@
+#pragma once
+// The linear prior a marginalised keyframe leaves behind (DESIGN.md 4.4):
+//
+//   r(x) = r0 + J0 * (x (-) x0),   J0 = S^1/2 V^T,   r0 = S^-1/2 V^T g,
+//
+// over the pose blocks of the keyframes it connects, where H = V S V^T and g
+// are the information matrix and gradient (of 1/2 |r|^2, in the tangent
+// coordinates of the right perturbation) left after the Schur complement, at
+// the linearisation points x0. Eigenvalues below the threshold are dropped,
+// so the prior keeps H's null space (e.g. the gauge) and has rank(H) residuals.
+// Its cost 1/2 |r|^2 equals the quadratic model 1/2 dx^T H dx + g^T dx + const
+// with dx = x (-) x0 (up to g's part in the null space, which is dropped).
+#include <ceres/cost_function.h>
+
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+namespace pdlvo {
+
+class MarginalizationPrior final : public ceres::CostFunction {
+ public:
+  using Pose = Eigen::Matrix<double, 7, 1>;
+
+  // H: 6n x 6n symmetric positive semi-definite, g: 6n, one (id, x0) per block
+  // in the order of H's blocks. Raises InputError on inconsistent sizes or
+  // non-finite input; returns a prior with zero residuals if nothing is kept.
+  static std::unique_ptr<MarginalizationPrior> FromInformation(const Eigen::MatrixXd& H, const Eigen::VectorXd& g,
+                                                               const std::vector<int>& keyframe_ids,
+                                                               const std::vector<Pose>& linearization_points,
+                                                               double min_eigenvalue = 1e-9);
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+
+  const std::vector<int>& keyframe_ids() const { return keyframe_ids_; }
+  const std::vector<Pose>& linearization_points() const { return x0_; }
+  const Eigen::MatrixXd& J0() const { return J0_; }
+  const Eigen::VectorXd& r0() const { return r0_; }
+  int rank() const { return static_cast<int>(r0_.size()); }
+
+ private:
+  MarginalizationPrior(Eigen::MatrixXd J0, Eigen::VectorXd r0, std::vector<int> keyframe_ids, std::vector<Pose> x0);
+
+  Eigen::MatrixXd J0_;
+  Eigen::VectorXd r0_;
+  std::vector<int> keyframe_ids_;
+  std::vector<Pose> x0_;
+};
+
+}  // namespace pdlvo

@@ -1,0 +1,133 @@
+#pragma once
+// The fixed data of one photometric residual block and the residual itself
+// (DESIGN.md 4.1), shared by the automatic and the analytic cost functions.
+//
+// A point of host camera j (pixel u at level 0, LiDAR depth d) is
+//   p_cj = d K_j^-1 [u; 1],   p_bk = T_b_cj p_cj   (in the host body frame),
+// a body pose moves it to the target body frame, p_bf = T_bf_bk p_bk, and
+//   p_cl = T_cl_b p_bf,  u' = pi_l(p_cl),
+//   r_m = I_l(u' + o_m) - (a I_j(u + o_m) + b),   m = 1..N,
+// with o_m the pattern offsets in pixels of the pyramid level in use (the
+// pattern is applied around the projected centre, as DSO does).
+//
+// Leaving the image must not lower the cost: when p_cl is behind the camera
+// (z < kMinDepth), or any pattern pixel falls outside the target image or its
+// mask, every residual is kOutsideResidual with zero derivative. That is the
+// largest difference two 8-bit intensities can have, so no in-image residual
+// costs more, and a point cannot escape its cost by leaving; the problems drop
+// such blocks at the next re-linearisation.
+#include <ceres/jet.h>
+
+#include <array>
+#include <cmath>
+#include <opencv2/core.hpp>
+
+#include "core/image_sampler.h"
+#include "core/pinhole_camera.h"
+#include "core/se3.h"
+
+namespace pdlvo {
+
+constexpr double kOutsideResidual = 255.0;
+constexpr double kMinDepth = 1e-3;  // metres
+
+// DSO's 8-pixel residual pattern, and the single pixel.
+inline std::array<Eigen::Vector2d, 8> DsoPattern8() {
+  return {Eigen::Vector2d(0, -2), Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, -1), Eigen::Vector2d(-2, 0),
+          Eigen::Vector2d(0, 0),  Eigen::Vector2d(2, 0),   Eigen::Vector2d(-1, 1), Eigen::Vector2d(0, 2)};
+}
+inline std::array<Eigen::Vector2d, 1> SinglePixelPattern() { return {Eigen::Vector2d(0, 0)}; }
+
+namespace internal {
+inline double Scalar(double x) { return x; }
+template <int M>
+double Scalar(const ceres::Jet<double, M>& x) {
+  return x.a;
+}
+}  // namespace internal
+
+template <int N>
+struct PhotometricObservation {
+  // Host side.
+  Eigen::Vector2d host_pixel = Eigen::Vector2d::Zero();  // level 0
+  double host_depth = 1.0;                               // z in the host camera, metres
+  Eigen::Isometry3d T_hostcam_body = Eigen::Isometry3d::Identity();
+  std::array<double, N> host_intensities{};  // I_j(u + o_m) at the level in use
+  PinholeCamera host_camera;                 // level 0 intrinsics of camera j
+
+  // Target side, at the level in use.
+  Eigen::Isometry3d T_targetcam_body = Eigen::Isometry3d::Identity();
+  PinholeCamera target_camera;
+  const ImageSampler* target_image = nullptr;  // must outlive the cost function
+  const cv::Mat1b* target_mask = nullptr;      // optional, same size as the image
+
+  std::array<Eigen::Vector2d, N> offsets{};
+  double a = 1.0, b = 0.0;  // brightness: target ~ a * host + b
+
+  // The point in the host body frame, p_bk.
+  Eigen::Vector3d HostPointInBody() const {
+    return T_hostcam_body.inverse() * host_camera.Unproject(host_pixel, host_depth);
+  }
+
+  bool PixelUsable(double u, double v) const {
+    if (!target_image->InBounds(u, v)) return false;
+    if (target_mask == nullptr) return true;
+    return (*target_mask)(static_cast<int>(std::lround(v)), static_cast<int>(std::lround(u))) != 0;
+  }
+
+  // Residuals of a point given in the target body frame. Returns false if the
+  // point is outside (residuals then hold kOutsideResidual).
+  template <typename T>
+  bool Residuals(const Eigen::Matrix<T, 3, 1>& p_bf, T* residuals) const {
+    const Eigen::Matrix<T, 3, 1> p_cl = T_targetcam_body.linear().cast<T>() * p_bf +
+                                        T_targetcam_body.translation().cast<T>();
+    bool inside = internal::Scalar(p_cl.z()) >= kMinDepth;
+    Eigen::Matrix<T, 2, 1> uv;
+    if (inside) {
+      uv = target_camera.Project(p_cl);
+      for (int m = 0; m < N && inside; ++m) {
+        inside = PixelUsable(internal::Scalar(uv.x()) + offsets[m].x(), internal::Scalar(uv.y()) + offsets[m].y());
+      }
+    }
+    if (!inside) {
+      for (int m = 0; m < N; ++m) residuals[m] = T(kOutsideResidual);
+      return false;
+    }
+    for (int m = 0; m < N; ++m) {
+      const T sample = (*target_image)(uv.x() + T(offsets[m].x()), uv.y() + T(offsets[m].y()));
+      residuals[m] = sample - T(a * host_intensities[m] + b);
+    }
+    return true;
+  }
+
+  // The same residuals with their analytic derivative d r / d p_bf (N x 3),
+  // through the same interpolant. Outside, J is zero.
+  bool ResidualsAndJacobian(const Eigen::Vector3d& p_bf, double* residuals,
+                            Eigen::Matrix<double, N, 3>* J) const {
+    const Eigen::Matrix3d& R_cl_b = T_targetcam_body.linear();
+    const Eigen::Vector3d p_cl = R_cl_b * p_bf + T_targetcam_body.translation();
+    bool inside = p_cl.z() >= kMinDepth;
+    Eigen::Vector2d uv;
+    if (inside) {
+      uv = target_camera.Project(p_cl);
+      for (int m = 0; m < N && inside; ++m) inside = PixelUsable(uv.x() + offsets[m].x(), uv.y() + offsets[m].y());
+    }
+    if (!inside) {
+      for (int m = 0; m < N; ++m) residuals[m] = kOutsideResidual;
+      if (J != nullptr) J->setZero();
+      return false;
+    }
+    Eigen::Matrix<double, N, 2> gradients;
+    for (int m = 0; m < N; ++m) {
+      double value, du, dv;
+      target_image->Evaluate(uv.x() + offsets[m].x(), uv.y() + offsets[m].y(), &value, &du, &dv);
+      residuals[m] = value - (a * host_intensities[m] + b);
+      gradients(m, 0) = du;
+      gradients(m, 1) = dv;
+    }
+    if (J != nullptr) *J = gradients * (target_camera.ProjectJacobian(p_cl) * R_cl_b);
+    return true;
+  }
+};
+
+}  // namespace pdlvo

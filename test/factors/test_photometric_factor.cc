@@ -1,0 +1,304 @@
+#include "factors/photometric_factor.h"
+
+#include <ceres/gradient_checker.h>
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "core/pose_manifold.h"
+#include "testing/random_pose.h"
+
+namespace pdlvo {
+namespace {
+
+constexpr int kWidth = 160, kHeight = 120;
+
+// A smooth image, so that interpolation kinks barely matter to numeric checks.
+ImageF SmoothImage(double phase) {
+  ImageF img(kHeight, kWidth);
+  for (int v = 0; v < kHeight; ++v)
+    for (int u = 0; u < kWidth; ++u)
+      img(v, u) = static_cast<float>(128.0 + 60.0 * std::sin(0.09 * u + phase) * std::cos(0.07 * v - phase) +
+                                     20.0 * std::sin(0.031 * (u + v)));
+  return img;
+}
+
+PinholeCamera Camera() { return PinholeCamera{kWidth, kHeight, 110.0, 108.0, 79.5, 59.5}; }
+
+// Camera i looks along the body direction at yaw 72 i degrees (body x forward,
+// z up; camera z forward, x right, y down).
+Eigen::Isometry3d CameraFromBody(int i) {
+  Eigen::Matrix3d R_body_cam;
+  R_body_cam << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  const Eigen::Matrix3d yaw = SO3Exp(Eigen::Vector3d(0, 0, i * 72.0 * M_PI / 180.0));
+  return MakeIsometry(yaw * R_body_cam, Eigen::Vector3d(0.1 * std::cos(i * 1.25), 0.1 * std::sin(i * 1.25), 0.02 * i))
+      .inverse();
+}
+
+// A bilinear function of (u, v): its interpolant has no kinks, so numeric
+// differences of it are exact up to rounding.
+ImageF BilinearImage() {
+  ImageF img(kHeight, kWidth);
+  for (int v = 0; v < kHeight; ++v)
+    for (int u = 0; u < kWidth; ++u) img(v, u) = static_cast<float>(50.0 + 0.8 * u + 0.5 * v + 0.004 * u * v);
+  return img;
+}
+
+struct TestScene {
+  explicit TestScene(ImageF img = SmoothImage(0.4)) : image(std::move(img)), sampler(image) {}
+  ImageF image;
+  ImageSampler sampler;
+};
+
+// An observation of a point that lands inside the target image at pose
+// T_bf_bk: sampled from the target side, so cross-camera pairs work too.
+template <int N>
+PhotometricObservation<N> RandomObservation(std::mt19937& rng, const TestScene& scene, int host_cam, int target_cam,
+                                            const Eigen::Isometry3d& T_bf_bk,
+                                            const std::array<Eigen::Vector2d, N>& pattern) {
+  std::uniform_real_distribution<double> U(15, kWidth - 16), V(15, kHeight - 16), D(2.0, 20.0), I(0, 255),
+      A(0.8, 1.2), B(-10, 10);
+  PhotometricObservation<N> obs;
+  obs.host_camera = Camera();
+  obs.target_camera = Camera();
+  obs.T_hostcam_body = CameraFromBody(host_cam);
+  obs.T_targetcam_body = CameraFromBody(target_cam);
+  obs.target_image = &scene.sampler;
+  obs.offsets = pattern;
+  obs.a = A(rng);
+  obs.b = B(rng);
+  for (int m = 0; m < N; ++m) obs.host_intensities[m] = I(rng);
+  for (;;) {
+    const Eigen::Vector3d p_cl = obs.target_camera.Unproject(Eigen::Vector2d(U(rng), V(rng)), D(rng));
+    const Eigen::Vector3d p_bk = T_bf_bk.inverse() * (obs.T_targetcam_body.inverse() * p_cl);
+    const Eigen::Vector3d p_cj = obs.T_hostcam_body * p_bk;
+    if (p_cj.z() < 0.5) continue;  // behind the host camera: try another point
+    obs.host_pixel = obs.host_camera.Project(p_cj);
+    obs.host_depth = p_cj.z();
+    return obs;
+  }
+}
+
+Eigen::Isometry3d RandomMotion(std::mt19937& rng) {
+  return MakeIsometry(SO3ExpQuaternion(testing::RandomVector3(rng, 0.15)), testing::RandomVector3(rng, 0.3));
+}
+
+// Tangent Jacobian of an ambient one: J * PlusJacobian(x).
+template <int N>
+Eigen::Matrix<double, N, 6> Tangent(const Eigen::Matrix<double, N, 7, Eigen::RowMajor>& J, const double* x) {
+  return J * PoseManifold::PlusJacobianAt(x);
+}
+
+template <int N>
+void CompareTracking(int host_cam, int target_cam, const std::array<Eigen::Vector2d, N>& pattern) {
+  const TestScene scene;
+  std::mt19937 rng(100 * host_cam + target_cam + N);
+  int compared = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const Eigen::Isometry3d T = RandomMotion(rng);
+    const auto obs = RandomObservation<N>(rng, scene, host_cam, target_cam, T, pattern);
+    const auto analytic = MakeTrackingFactor<N>(obs, Differentiation::kAnalytic);
+    const auto automatic = MakeTrackingFactor<N>(obs, Differentiation::kAutomatic);
+    // Evaluate near, not at, the pose the point was made from.
+    const auto x = PoseToVector(T * SE3Exp((Vector6d() << testing::RandomVector3(rng, 0.01),
+                                            testing::RandomVector3(rng, 0.005)).finished()));
+    const double* params[1] = {x.data()};
+    Eigen::Matrix<double, N, 1> r_a, r_b;
+    Eigen::Matrix<double, N, 7, Eigen::RowMajor> J_a, J_b;
+    double* jac_a[1] = {J_a.data()};
+    double* jac_b[1] = {J_b.data()};
+    ASSERT_TRUE(analytic->Evaluate(params, r_a.data(), jac_a));
+    ASSERT_TRUE(automatic->Evaluate(params, r_b.data(), jac_b));
+    EXPECT_LT((r_a - r_b).cwiseAbs().maxCoeff(), 1e-10);
+    if (r_a[0] == kOutsideResidual) continue;
+    const Eigen::Matrix<double, N, 6> Ta = Tangent<N>(J_a, x.data()), Tb = Tangent<N>(J_b, x.data());
+    EXPECT_LT((Ta - Tb).norm(), 1e-6 * std::max(1.0, Tb.norm())) << "trial " << trial;
+    ++compared;
+  }
+  EXPECT_GT(compared, 250);  // the states were mostly inside the image
+}
+
+template <int N>
+void CompareBA(int host_cam, int target_cam, const std::array<Eigen::Vector2d, N>& pattern) {
+  const TestScene scene;
+  std::mt19937 rng(1000 + 100 * host_cam + target_cam + N);
+  int compared = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const Eigen::Isometry3d T_w_bk = testing::RandomPose(rng, 5.0);
+    const Eigen::Isometry3d T_bf_bk = RandomMotion(rng);
+    const Eigen::Isometry3d T_w_bf = T_w_bk * T_bf_bk.inverse();
+    const auto obs = RandomObservation<N>(rng, scene, host_cam, target_cam, T_bf_bk, pattern);
+    const auto analytic = MakeBAFactor<N>(obs, Differentiation::kAnalytic);
+    const auto automatic = MakeBAFactor<N>(obs, Differentiation::kAutomatic);
+    const auto xk = PoseToVector(T_w_bk), xf = PoseToVector(T_w_bf);
+    const double* params[2] = {xk.data(), xf.data()};
+    Eigen::Matrix<double, N, 1> r_a, r_b;
+    Eigen::Matrix<double, N, 7, Eigen::RowMajor> Jk_a, Jf_a, Jk_b, Jf_b;
+    double* jac_a[2] = {Jk_a.data(), Jf_a.data()};
+    double* jac_b[2] = {Jk_b.data(), Jf_b.data()};
+    ASSERT_TRUE(analytic->Evaluate(params, r_a.data(), jac_a));
+    ASSERT_TRUE(automatic->Evaluate(params, r_b.data(), jac_b));
+    EXPECT_LT((r_a - r_b).cwiseAbs().maxCoeff(), 1e-9);
+    if (r_a[0] == kOutsideResidual) continue;
+    const auto Tk_a = Tangent<N>(Jk_a, xk.data()), Tk_b = Tangent<N>(Jk_b, xk.data());
+    const auto Tf_a = Tangent<N>(Jf_a, xf.data()), Tf_b = Tangent<N>(Jf_b, xf.data());
+    EXPECT_LT((Tk_a - Tk_b).norm(), 1e-6 * std::max(1.0, Tk_b.norm())) << "trial " << trial;
+    EXPECT_LT((Tf_a - Tf_b).norm(), 1e-6 * std::max(1.0, Tf_b.norm())) << "trial " << trial;
+    ++compared;
+  }
+  EXPECT_GT(compared, 250);
+}
+
+TEST(PhotometricFactor, TrackingAnalyticMatchesAutodiffSameCamera8) { CompareTracking<8>(0, 0, DsoPattern8()); }
+TEST(PhotometricFactor, TrackingAnalyticMatchesAutodiffCrossCamera8) { CompareTracking<8>(0, 1, DsoPattern8()); }
+TEST(PhotometricFactor, TrackingAnalyticMatchesAutodiffSameCamera1) { CompareTracking<1>(2, 2, SinglePixelPattern()); }
+TEST(PhotometricFactor, TrackingAnalyticMatchesAutodiffCrossCamera1) { CompareTracking<1>(3, 2, SinglePixelPattern()); }
+TEST(PhotometricFactor, BAAnalyticMatchesAutodiffSameCamera8) { CompareBA<8>(1, 1, DsoPattern8()); }
+TEST(PhotometricFactor, BAAnalyticMatchesAutodiffCrossCamera8) { CompareBA<8>(4, 0, DsoPattern8()); }
+TEST(PhotometricFactor, BAAnalyticMatchesAutodiffSameCamera1) { CompareBA<1>(0, 0, SinglePixelPattern()); }
+TEST(PhotometricFactor, BAAnalyticMatchesAutodiffCrossCamera1) { CompareBA<1>(1, 2, SinglePixelPattern()); }
+
+// The checker differentiates with Ridders' method, whose steps span many cells
+// of a piecewise-bilinear image and so cross its kinks; on a bilinear image
+// the interpolant is smooth everywhere (up to float rounding of the pixels,
+// hence the 1e-4 tolerance).
+ceres::NumericDiffOptions SmallStepOptions() {
+  ceres::NumericDiffOptions options;
+  options.ridders_relative_initial_step_size = 1e-4;
+  return options;
+}
+
+TEST(PhotometricFactor, GradientCheckerPassesWithThePoseManifold) {
+  const TestScene scene(BilinearImage());
+  std::mt19937 rng(7);
+  const PoseManifold manifold;
+  int probed = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const Eigen::Isometry3d T = RandomMotion(rng);
+    const auto obs = RandomObservation<8>(rng, scene, trial % 5, (trial % 5 + trial % 2) % 5, T, DsoPattern8());
+    const auto x = PoseToVector(T);
+    // Tracking form.
+    {
+      const auto factor = MakeTrackingFactor<8>(obs);
+      std::vector<const ceres::Manifold*> manifolds = {&manifold};
+      const ceres::GradientChecker checker(factor.get(), &manifolds, SmallStepOptions());
+      ceres::GradientChecker::ProbeResults results;
+      const double* params[1] = {x.data()};
+      if (checker.Probe(params, 1e-4, &results)) {
+        ++probed;
+      } else {
+        ADD_FAILURE() << results.error_log;
+      }
+    }
+    // BA form, host at a random pose.
+    {
+      const Eigen::Isometry3d T_w_bk = testing::RandomPose(rng, 3.0);
+      const auto xk = PoseToVector(T_w_bk), xf = PoseToVector(T_w_bk * T.inverse());
+      const auto factor = MakeBAFactor<8>(obs);
+      std::vector<const ceres::Manifold*> manifolds = {&manifold, &manifold};
+      const ceres::GradientChecker checker(factor.get(), &manifolds, SmallStepOptions());
+      ceres::GradientChecker::ProbeResults results;
+      const double* params[2] = {xk.data(), xf.data()};
+      EXPECT_TRUE(checker.Probe(params, 1e-4, &results)) << results.error_log;
+    }
+  }
+  EXPECT_EQ(probed, 40);
+}
+
+TEST(PhotometricFactor, HandComputedCase) {
+  // Camera = body frame, image I(u, v) = u. A point at the principal point,
+  // depth 10, seen after the body moved by t = (1, 0, 0) (p_bf = p_bk + t),
+  // lands at u' = cx + fx * 1 / 10 = 79.5 + 11 = 90.5, v' = cy.
+  ImageF ramp(kHeight, kWidth);
+  for (int v = 0; v < kHeight; ++v)
+    for (int u = 0; u < kWidth; ++u) ramp(v, u) = static_cast<float>(u);
+  const ImageSampler sampler(ramp);
+  PhotometricObservation<8> obs;
+  obs.host_camera = obs.target_camera = Camera();
+  obs.host_pixel = Eigen::Vector2d(79.5, 59.5);
+  obs.host_depth = 10.0;
+  obs.target_image = &sampler;
+  obs.offsets = DsoPattern8();
+  for (int m = 0; m < 8; ++m) obs.host_intensities[m] = 50.0 + m;
+  obs.a = 2.0;
+  obs.b = 3.0;
+  const double x[7] = {1, 0, 0, 0, 0, 0, 1};
+  const double* params[1] = {x};
+  double r[8];
+  ASSERT_TRUE(MakeTrackingFactor<8>(obs)->Evaluate(params, r, nullptr));
+  for (int m = 0; m < 8; ++m) {
+    const double expected = (90.5 + obs.offsets[m].x()) - (2.0 * (50.0 + m) + 3.0);
+    EXPECT_NEAR(r[m], expected, 1e-9) << m;
+  }
+}
+
+TEST(PhotometricFactor, TrackingEqualsBAWithHostIdentityAndTargetInverse) {
+  // T_bf_bk = T_w_bf^-1 T_w_bk: with T_w_bk = I, T_w_bf = T_cur_kf^-1.
+  const TestScene scene;
+  std::mt19937 rng(9);
+  for (int trial = 0; trial < 50; ++trial) {
+    const Eigen::Isometry3d T = RandomMotion(rng);
+    const auto obs = RandomObservation<8>(rng, scene, trial % 5, (trial + 1) % 5, T, DsoPattern8());
+    const auto x = PoseToVector(T), xk = PoseToVector(Eigen::Isometry3d::Identity()),
+               xf = PoseToVector(T.inverse());
+    const double* p1[1] = {x.data()};
+    const double* p2[2] = {xk.data(), xf.data()};
+    double r1[8], r2[8];
+    MakeTrackingFactor<8>(obs)->Evaluate(p1, r1, nullptr);
+    MakeBAFactor<8>(obs)->Evaluate(p2, r2, nullptr);
+    for (int m = 0; m < 8; ++m) EXPECT_NEAR(r1[m], r2[m], 1e-9);
+  }
+}
+
+TEST(PhotometricFactor, LeavingTheImageCannotLowerTheCost) {
+  const TestScene scene;
+  std::mt19937 rng(10);
+  const auto obs = RandomObservation<8>(rng, scene, 0, 0, Eigen::Isometry3d::Identity(), DsoPattern8());
+  const auto factor = MakeTrackingFactor<8>(obs);
+  double worst_inside = 0.0;
+  bool left = false;
+  // Slide the body sideways until the point leaves the image.
+  for (double shift = 0.0; shift < 30.0; shift += 0.05) {
+    const double x[7] = {0, shift, 0, 0, 0, 0, 1};  // body y is camera 0's -x
+    const double* params[1] = {x};
+    double r[8];
+    Eigen::Matrix<double, 8, 7, Eigen::RowMajor> J;
+    double* jac[1] = {J.data()};
+    factor->Evaluate(params, r, jac);
+    const double cost = Eigen::Map<Eigen::Matrix<double, 8, 1>>(r).squaredNorm();
+    if (r[0] == kOutsideResidual) {
+      left = true;
+      EXPECT_EQ(J.norm(), 0.0);
+      EXPECT_GE(cost, worst_inside);
+      for (double value : r) EXPECT_EQ(value, kOutsideResidual);
+    } else {
+      worst_inside = std::max(worst_inside, cost);
+    }
+  }
+  EXPECT_TRUE(left);
+  // Behind the camera too.
+  const double behind[7] = {0, 0, 0, 0, 1, 0, 0};  // 180 degrees about y
+  const double* params[1] = {behind};
+  double r[8];
+  factor->Evaluate(params, r, nullptr);
+  EXPECT_EQ(r[0], kOutsideResidual);
+}
+
+TEST(PhotometricFactor, MaskedPixelsCountAsOutside) {
+  const TestScene scene;
+  std::mt19937 rng(11);
+  auto obs = RandomObservation<1>(rng, scene, 0, 0, Eigen::Isometry3d::Identity(), SinglePixelPattern());
+  const cv::Mat1b all_valid(kHeight, kWidth, uint8_t(255)), none_valid(kHeight, kWidth, uint8_t(0));
+  const double x[7] = {0, 0, 0, 0, 0, 0, 1};
+  const double* params[1] = {x};
+  double r;
+  obs.target_mask = &all_valid;
+  MakeTrackingFactor<1>(obs)->Evaluate(params, &r, nullptr);
+  EXPECT_NE(r, kOutsideResidual);
+  obs.target_mask = &none_valid;
+  MakeTrackingFactor<1>(obs)->Evaluate(params, &r, nullptr);
+  EXPECT_EQ(r, kOutsideResidual);
+}
+
+}  // namespace
+}  // namespace pdlvo
