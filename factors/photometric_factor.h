@@ -39,19 +39,21 @@ class PhotometricTrackingFactor final : public ceres::SizedCostFunction<N, 7> {
     const Eigen::Matrix3d R = q.toRotationMatrix();
     const Eigen::Vector3d p_bf = R * p_bk_ + t;
     if (jacobians == nullptr || jacobians[0] == nullptr) {
-      obs_.ResidualsAndJacobian(p_bf, residuals, nullptr);
+      obs_.ResidualsAndJacobian(p_bf, residuals, nullptr, nullptr);
       return true;
     }
-    Eigen::Matrix<double, N, 3> J_p;
+    Eigen::Matrix<double, N, 2> G;
+    Eigen::Matrix<double, 2, 3> B;
     Eigen::Map<Eigen::Matrix<double, N, 7, Eigen::RowMajor>> J(jacobians[0]);
-    if (!obs_.ResidualsAndJacobian(p_bf, residuals, &J_p)) {
+    if (!obs_.ResidualsAndJacobian(p_bf, residuals, &G, &B)) {
       J.setZero();
       return true;
     }
-    Eigen::Matrix<double, 3, 6> dp;
-    dp.leftCols<3>() = R;
-    dp.rightCols<3>() = -R * Hat(p_bk_);
-    J = (J_p * dp) * PoseManifold::MinusJacobianAt(x);
+    // d u' / d delta (2 x 6), lifted to 2 x 7, then the N x 2 gradients.
+    Eigen::Matrix<double, 2, 6> du;
+    du.leftCols<3>() = B * R;
+    du.rightCols<3>() = -du.leftCols<3>() * Hat(p_bk_);
+    J.noalias() = G * (du * PoseManifold::MinusJacobianAt(x));
     return true;
   }
 
@@ -78,19 +80,19 @@ class PhotometricBAFactor final : public ceres::SizedCostFunction<N, 7, 7> {
     const bool want_host = jacobians != nullptr && jacobians[0] != nullptr;
     const bool want_target = jacobians != nullptr && jacobians[1] != nullptr;
     if (!want_host && !want_target) {
-      obs_.ResidualsAndJacobian(p_bf, residuals, nullptr);
+      obs_.ResidualsAndJacobian(p_bf, residuals, nullptr, nullptr);
       return true;
     }
-    Eigen::Matrix<double, N, 3> J_p;
-    const bool inside = obs_.ResidualsAndJacobian(p_bf, residuals, &J_p);
+    Eigen::Matrix<double, N, 2> G;
+    Eigen::Matrix<double, 2, 3> B;
+    const bool inside = obs_.ResidualsAndJacobian(p_bf, residuals, &G, &B);
     if (want_host) {
       Eigen::Map<Eigen::Matrix<double, N, 7, Eigen::RowMajor>> J(jacobians[0]);
       if (inside) {
-        Eigen::Matrix<double, 3, 6> dp;
-        const Eigen::Matrix3d Rfk = Rf.transpose() * Rk;
-        dp.leftCols<3>() = Rfk;
-        dp.rightCols<3>() = -Rfk * Hat(p_bk_);
-        J = (J_p * dp) * PoseManifold::MinusJacobianAt(xk);
+        Eigen::Matrix<double, 2, 6> du;
+        du.leftCols<3>() = B * (Rf.transpose() * Rk);
+        du.rightCols<3>() = -du.leftCols<3>() * Hat(p_bk_);
+        J.noalias() = G * (du * PoseManifold::MinusJacobianAt(xk));
       } else {
         J.setZero();
       }
@@ -98,10 +100,10 @@ class PhotometricBAFactor final : public ceres::SizedCostFunction<N, 7, 7> {
     if (want_target) {
       Eigen::Map<Eigen::Matrix<double, N, 7, Eigen::RowMajor>> J(jacobians[1]);
       if (inside) {
-        Eigen::Matrix<double, 3, 6> dp;
-        dp.leftCols<3>() = -Eigen::Matrix3d::Identity();
-        dp.rightCols<3>() = Hat(p_bf);
-        J = (J_p * dp) * PoseManifold::MinusJacobianAt(xf);
+        Eigen::Matrix<double, 2, 6> du;
+        du.leftCols<3>() = -B;
+        du.rightCols<3>() = B * Hat(p_bf);
+        J.noalias() = G * (du * PoseManifold::MinusJacobianAt(xf));
       } else {
         J.setZero();
       }

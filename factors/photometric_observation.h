@@ -69,10 +69,16 @@ struct PhotometricObservation {
     return T_hostcam_body.inverse() * host_camera.Unproject(host_pixel, host_depth);
   }
 
-  bool PixelUsable(double u, double v) const {
-    if (!target_image->InBounds(u, v)) return false;
-    if (target_mask == nullptr) return true;
-    return (*target_mask)(static_cast<int>(std::lround(v)), static_cast<int>(std::lround(u))) != 0;
+  // True if every pattern pixel around the projection (u, v) lies inside the
+  // target image and its mask.
+  bool PatternUsable(double u, double v) const {
+    for (int m = 0; m < N; ++m) {
+      const double pu = u + offsets[m].x(), pv = v + offsets[m].y();
+      if (!target_image->InBounds(pu, pv)) return false;
+      if (target_mask != nullptr && (*target_mask)(static_cast<int>(pv + 0.5), static_cast<int>(pu + 0.5)) == 0)
+        return false;
+    }
+    return true;
   }
 
   // Residuals of a point given in the target body frame. Returns false if the
@@ -85,9 +91,7 @@ struct PhotometricObservation {
     Eigen::Matrix<T, 2, 1> uv;
     if (inside) {
       uv = target_camera.Project(p_cl);
-      for (int m = 0; m < N && inside; ++m) {
-        inside = PixelUsable(internal::Scalar(uv.x()) + offsets[m].x(), internal::Scalar(uv.y()) + offsets[m].y());
-      }
+      inside = PatternUsable(internal::Scalar(uv.x()), internal::Scalar(uv.y()));
     }
     if (!inside) {
       for (int m = 0; m < N; ++m) residuals[m] = T(kOutsideResidual);
@@ -100,32 +104,37 @@ struct PhotometricObservation {
     return true;
   }
 
-  // The same residuals with their analytic derivative d r / d p_bf (N x 3),
-  // through the same interpolant. Outside, J is zero.
-  bool ResidualsAndJacobian(const Eigen::Vector3d& p_bf, double* residuals,
-                            Eigen::Matrix<double, N, 3>* J) const {
+  // The same residuals with their analytic derivative, through the same
+  // interpolant, factored as d r / d p_bf = G * B: G (N x 2) holds the image
+  // gradients at the pattern pixels, B (2 x 3) = d u' / d p_bf. Keeping the
+  // factors apart lets callers multiply the thin B by the pose Jacobians
+  // first. Outside, G is zero.
+  bool ResidualsAndJacobian(const Eigen::Vector3d& p_bf, double* residuals, Eigen::Matrix<double, N, 2>* G,
+                            Eigen::Matrix<double, 2, 3>* B) const {
     const Eigen::Matrix3d& R_cl_b = T_targetcam_body.linear();
     const Eigen::Vector3d p_cl = R_cl_b * p_bf + T_targetcam_body.translation();
     bool inside = p_cl.z() >= kMinDepth;
     Eigen::Vector2d uv;
     if (inside) {
       uv = target_camera.Project(p_cl);
-      for (int m = 0; m < N && inside; ++m) inside = PixelUsable(uv.x() + offsets[m].x(), uv.y() + offsets[m].y());
+      inside = PatternUsable(uv.x(), uv.y());
     }
     if (!inside) {
       for (int m = 0; m < N; ++m) residuals[m] = kOutsideResidual;
-      if (J != nullptr) J->setZero();
+      if (G != nullptr) G->setZero();
+      if (B != nullptr) B->setZero();
       return false;
     }
-    Eigen::Matrix<double, N, 2> gradients;
     for (int m = 0; m < N; ++m) {
       double value, du, dv;
       target_image->Evaluate(uv.x() + offsets[m].x(), uv.y() + offsets[m].y(), &value, &du, &dv);
       residuals[m] = value - (a * host_intensities[m] + b);
-      gradients(m, 0) = du;
-      gradients(m, 1) = dv;
+      if (G != nullptr) {
+        (*G)(m, 0) = du;
+        (*G)(m, 1) = dv;
+      }
     }
-    if (J != nullptr) *J = gradients * (target_camera.ProjectJacobian(p_cl) * R_cl_b);
+    if (B != nullptr) *B = target_camera.ProjectJacobian(p_cl) * R_cl_b;
     return true;
   }
 };

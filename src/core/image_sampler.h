@@ -38,8 +38,10 @@ class ImageSampler {
   // Value and derivatives d/du, d/dv of the interpolant; requires InBounds(u, v).
   void Evaluate(double u, double v, double* value, double* du, double* dv) const {
     DCHECK(InBounds(u, v)) << u << " " << v;
-    const int x0 = std::min(static_cast<int>(std::floor(u)), width_ - 2);
-    const int y0 = std::min(static_cast<int>(std::floor(v)), height_ - 2);
+    // u, v >= 0 here, so truncation is floor (and much cheaper than std::floor
+    // without SSE4.1).
+    const int x0 = std::min(static_cast<int>(u), width_ - 2);
+    const int y0 = std::min(static_cast<int>(v), height_ - 2);
     const double fx = u - x0, fy = v - y0;
     const float* p = data_ + y0 * stride_ + x0;
     const double i00 = p[0], i10 = p[1], i01 = p[stride_], i11 = p[stride_ + 1];
