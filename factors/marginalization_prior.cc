@@ -1,6 +1,8 @@
 #include "factors/marginalization_prior.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
 
 #include "core/errors.h"
 #include "core/pose_manifold.h"
@@ -10,17 +12,22 @@ namespace pdlvo {
 
 std::unique_ptr<MarginalizationPrior> MarginalizationPrior::FromInformation(
     const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const std::vector<int>& keyframe_ids,
-    const std::vector<Pose>& linearization_points, double min_eigenvalue) {
+    const std::vector<Pose>& linearization_points, double relative_eigenvalue_threshold) {
   const int n = static_cast<int>(keyframe_ids.size());
   if (n == 0 || static_cast<int>(linearization_points.size()) != n || H.rows() != 6 * n || H.cols() != 6 * n ||
       g.size() != 6 * n)
     throw InputError("marginalization prior: H must be 6n x 6n and g 6n for n = " + std::to_string(n) + " blocks");
   if (!H.allFinite() || !g.allFinite()) throw InputError("marginalization prior: H or g is not finite");
+  for (const Pose& x0 : linearization_points) {
+    if (!x0.allFinite() || std::abs(x0.tail<4>().norm() - 1.0) > 1e-6)
+      throw InputError("marginalization prior: a linearisation point is not a finite pose with a unit quaternion");
+  }
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(0.5 * (H + H.transpose()));
-  const Eigen::VectorXd& s = eigen.eigenvalues();
+  const Eigen::VectorXd& s = eigen.eigenvalues();  // ascending
+  const double threshold = relative_eigenvalue_threshold * std::max(s[s.size() - 1], 0.0);
   std::vector<int> kept;
   for (int i = 0; i < s.size(); ++i) {
-    if (s[i] > min_eigenvalue) kept.push_back(i);
+    if (s[i] > threshold && s[i] > 0.0) kept.push_back(i);
   }
   const int rank = static_cast<int>(kept.size());
   Eigen::MatrixXd J0(rank, 6 * n);
@@ -47,13 +54,19 @@ bool MarginalizationPrior::Evaluate(double const* const* parameters, double* res
   const int m = rank();
   const PoseManifold manifold;
   Eigen::VectorXd dx(6 * n);
-  for (int i = 0; i < n; ++i) manifold.Minus(parameters[i], x0_[i].data(), dx.data() + 6 * i);
+  for (int i = 0; i < n; ++i) {
+    // Use the quaternion of x in x0's hemisphere: -q is the same rotation.
+    Pose x = Eigen::Map<const Pose>(parameters[i]);
+    if (x.tail<4>().dot(x0_[i].tail<4>()) < 0.0) x.tail<4>() *= -1.0;
+    manifold.Minus(x.data(), x0_[i].data(), dx.data() + 6 * i);
+  }
   Eigen::Map<Eigen::VectorXd>(residuals, m) = r0_ + J0_ * dx;
   if (jacobians == nullptr) return true;
   for (int i = 0; i < n; ++i) {
     if (jacobians[i] == nullptr) continue;
     // d (x (-) x0) / d delta for x * Exp(delta) is J_r^-1(x (-) x0); lift with
-    // MinusJacobian(x) like every analytic Jacobian here.
+    // MinusJacobian(x) like every analytic Jacobian here (for the flipped
+    // quaternion the sign change of dq cancels that of MinusJacobian).
     const Vector6d dxi = dx.segment<6>(6 * i);
     Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 7, Eigen::RowMajor>> J(jacobians[i], m, 7);
     J = J0_.middleCols<6>(6 * i) * SE3RightJacobianInverse(dxi) * PoseManifold::MinusJacobianAt(parameters[i]);

@@ -6,8 +6,12 @@
 // over the pose blocks of the keyframes it connects, where H = V S V^T and g
 // are the information matrix and gradient (of 1/2 |r|^2, in the tangent
 // coordinates of the right perturbation) left after the Schur complement, at
-// the linearisation points x0. Eigenvalues below the threshold are dropped,
-// so the prior keeps H's null space (e.g. the gauge) and has rank(H) residuals.
+// the linearisation points x0. Eigenvalues at or below a threshold relative to
+// the largest (photometric H reach 1e6..1e10, so round-off alone puts the
+// unobservable directions far above any fixed small number) are dropped, so
+// the prior keeps H's null space (e.g. the gauge) and has rank(H) residuals.
+// x (-) x0 is taken between rotations of the same quaternion hemisphere, so a
+// pose block rewritten with -q is the same pose to the prior.
 // Its cost 1/2 |r|^2 equals the quadratic model 1/2 dx^T H dx + g^T dx + const
 // with dx = x (-) x0 (up to g's part in the null space, which is dropped).
 #include <ceres/cost_function.h>
@@ -28,7 +32,7 @@ class MarginalizationPrior final : public ceres::CostFunction {
   static std::unique_ptr<MarginalizationPrior> FromInformation(const Eigen::MatrixXd& H, const Eigen::VectorXd& g,
                                                                const std::vector<int>& keyframe_ids,
                                                                const std::vector<Pose>& linearization_points,
-                                                               double min_eigenvalue = 1e-9);
+                                                               double relative_eigenvalue_threshold = 1e-8);
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
 

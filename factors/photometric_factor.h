@@ -30,7 +30,9 @@ template <int N>
 class PhotometricTrackingFactor final : public ceres::SizedCostFunction<N, 7> {
  public:
   explicit PhotometricTrackingFactor(const PhotometricObservation<N>& observation)
-      : obs_(observation), p_bk_(observation.HostPointInBody()) {}
+      : obs_(observation), p_bk_(observation.HostPointInBody()) {
+    obs_.CheckTarget();
+  }
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
     const double* x = parameters[0];
@@ -53,7 +55,7 @@ class PhotometricTrackingFactor final : public ceres::SizedCostFunction<N, 7> {
     Eigen::Matrix<double, 2, 6> du;
     du.leftCols<3>() = B * R;
     du.rightCols<3>() = -du.leftCols<3>() * Hat(p_bk_);
-    J.noalias() = G * (du * PoseManifold::MinusJacobianAt(x));
+    J.noalias() = G * PoseManifold::Lift<2>(du, R, q);
     return true;
   }
 
@@ -68,13 +70,16 @@ template <int N>
 class PhotometricBAFactor final : public ceres::SizedCostFunction<N, 7, 7> {
  public:
   explicit PhotometricBAFactor(const PhotometricObservation<N>& observation)
-      : obs_(observation), p_bk_(observation.HostPointInBody()) {}
+      : obs_(observation), p_bk_(observation.HostPointInBody()) {
+    obs_.CheckTarget();
+  }
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
     const double* xk = parameters[0];
     const double* xf = parameters[1];
-    const Eigen::Matrix3d Rk = Eigen::Map<const Eigen::Quaterniond>(xk + 3).toRotationMatrix();
-    const Eigen::Matrix3d Rf = Eigen::Map<const Eigen::Quaterniond>(xf + 3).toRotationMatrix();
+    const Eigen::Map<const Eigen::Quaterniond> qk(xk + 3), qf(xf + 3);
+    const Eigen::Matrix3d Rk = qk.toRotationMatrix();
+    const Eigen::Matrix3d Rf = qf.toRotationMatrix();
     const Eigen::Vector3d p_w = Rk * p_bk_ + Eigen::Map<const Eigen::Vector3d>(xk);
     const Eigen::Vector3d p_bf = Rf.transpose() * (p_w - Eigen::Map<const Eigen::Vector3d>(xf));
     const bool want_host = jacobians != nullptr && jacobians[0] != nullptr;
@@ -92,7 +97,7 @@ class PhotometricBAFactor final : public ceres::SizedCostFunction<N, 7, 7> {
         Eigen::Matrix<double, 2, 6> du;
         du.leftCols<3>() = B * (Rf.transpose() * Rk);
         du.rightCols<3>() = -du.leftCols<3>() * Hat(p_bk_);
-        J.noalias() = G * (du * PoseManifold::MinusJacobianAt(xk));
+        J.noalias() = G * PoseManifold::Lift<2>(du, Rk, qk);
       } else {
         J.setZero();
       }
@@ -103,7 +108,7 @@ class PhotometricBAFactor final : public ceres::SizedCostFunction<N, 7, 7> {
         Eigen::Matrix<double, 2, 6> du;
         du.leftCols<3>() = -B;
         du.rightCols<3>() = B * Hat(p_bf);
-        J.noalias() = G * (du * PoseManifold::MinusJacobianAt(xf));
+        J.noalias() = G * PoseManifold::Lift<2>(du, Rf, qf);
       } else {
         J.setZero();
       }
@@ -122,7 +127,9 @@ class PhotometricBAFactor final : public ceres::SizedCostFunction<N, 7, 7> {
 template <int N>
 struct TrackingResidualFunctor {
   explicit TrackingResidualFunctor(const PhotometricObservation<N>& observation)
-      : obs(observation), p_bk(observation.HostPointInBody()) {}
+      : obs(observation), p_bk(observation.HostPointInBody()) {
+    obs.CheckTarget();
+  }
 
   template <typename T>
   bool operator()(const T* x, T* residuals) const {
@@ -140,7 +147,9 @@ struct TrackingResidualFunctor {
 template <int N>
 struct BAResidualFunctor {
   explicit BAResidualFunctor(const PhotometricObservation<N>& observation)
-      : obs(observation), p_bk(observation.HostPointInBody()) {}
+      : obs(observation), p_bk(observation.HostPointInBody()) {
+    obs.CheckTarget();
+  }
 
   template <typename T>
   bool operator()(const T* xk, const T* xf, T* residuals) const {

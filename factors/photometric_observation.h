@@ -12,12 +12,15 @@
 //
 // Leaving the image must not lower the cost: when p_cl is behind the camera
 // (z < kMinDepth), or any pattern pixel falls outside the target image or its
-// mask, every residual is kOutsideResidual with zero derivative. That is the
-// largest difference two 8-bit intensities can have, so no in-image residual
-// costs more, and a point cannot escape its cost by leaving; the problems drop
-// such blocks at the next re-linearisation.
+// mask, residual m is OutsideResidual(m) = max(|a h_m + b|, |255 - a h_m - b|)
+// with zero derivative: the largest |I - (a h_m + b)| any target intensity
+// I in [0, 255] can give, so no in-image residual costs more and a point
+// cannot escape its cost by leaving; the problems drop such blocks at the
+// next re-linearisation.
 #include <ceres/jet.h>
+#include <glog/logging.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <opencv2/core.hpp>
@@ -28,7 +31,7 @@
 
 namespace pdlvo {
 
-constexpr double kOutsideResidual = 255.0;
+constexpr double kMaxIntensity = 255.0;
 constexpr double kMinDepth = 1e-3;  // metres
 
 // DSO's 8-pixel residual pattern, and the single pixel.
@@ -69,20 +72,41 @@ struct PhotometricObservation {
     return T_hostcam_body.inverse() * host_camera.Unproject(host_pixel, host_depth);
   }
 
+  // The residual of pattern pixel m when the point is outside (see above).
+  double OutsideResidual(int m) const {
+    const double predicted = a * host_intensities[m] + b;
+    return std::max(std::abs(predicted), std::abs(kMaxIntensity - predicted));
+  }
+
   // True if every pattern pixel around the projection (u, v) lies inside the
-  // target image and its mask.
+  // target image and all four pixels its interpolation reads are valid in the
+  // mask.
   bool PatternUsable(double u, double v) const {
     for (int m = 0; m < N; ++m) {
       const double pu = u + offsets[m].x(), pv = v + offsets[m].y();
       if (!target_image->InBounds(pu, pv)) return false;
-      if (target_mask != nullptr && (*target_mask)(static_cast<int>(pv + 0.5), static_cast<int>(pu + 0.5)) == 0)
-        return false;
+      if (target_mask != nullptr) {
+        const int x0 = std::min(static_cast<int>(pu), target_mask->cols - 2);
+        const int y0 = std::min(static_cast<int>(pv), target_mask->rows - 2);
+        const uint8_t* r0 = target_mask->ptr<uint8_t>(y0);
+        const uint8_t* r1 = target_mask->ptr<uint8_t>(y0 + 1);
+        if (!r0[x0] || !r0[x0 + 1] || !r1[x0] || !r1[x0 + 1]) return false;
+      }
     }
     return true;
   }
 
+  // Programmer errors: a missing image, or a mask of another size.
+  void CheckTarget() const {
+    CHECK(target_image != nullptr) << "photometric observation without a target image";
+    if (target_mask != nullptr) {
+      CHECK(target_mask->cols == target_image->width() && target_mask->rows == target_image->height())
+          << "target mask and image sizes differ";
+    }
+  }
+
   // Residuals of a point given in the target body frame. Returns false if the
-  // point is outside (residuals then hold kOutsideResidual).
+  // point is outside (residuals then hold OutsideResidual(m)).
   template <typename T>
   bool Residuals(const Eigen::Matrix<T, 3, 1>& p_bf, T* residuals) const {
     const Eigen::Matrix<T, 3, 1> p_cl = T_targetcam_body.linear().cast<T>() * p_bf +
@@ -94,7 +118,7 @@ struct PhotometricObservation {
       inside = PatternUsable(internal::Scalar(uv.x()), internal::Scalar(uv.y()));
     }
     if (!inside) {
-      for (int m = 0; m < N; ++m) residuals[m] = T(kOutsideResidual);
+      for (int m = 0; m < N; ++m) residuals[m] = T(OutsideResidual(m));
       return false;
     }
     for (int m = 0; m < N; ++m) {
@@ -120,7 +144,7 @@ struct PhotometricObservation {
       inside = PatternUsable(uv.x(), uv.y());
     }
     if (!inside) {
-      for (int m = 0; m < N; ++m) residuals[m] = kOutsideResidual;
+      for (int m = 0; m < N; ++m) residuals[m] = OutsideResidual(m);
       if (G != nullptr) G->setZero();
       if (B != nullptr) B->setZero();
       return false;

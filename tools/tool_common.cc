@@ -16,8 +16,15 @@ DECLARE_bool(helpshort);
 namespace pdlvo::tools {
 namespace {
 
+// Splits "a,b,c"; an empty item anywhere (",a", "a,,b", "a,") stays in the
+// list so that callers reject it.
 std::vector<std::string> SplitCommas(const std::string& text) {
   std::vector<std::string> items;
+  if (!text.empty() && text.back() == ',') {
+    items = SplitCommas(text.substr(0, text.size() - 1));
+    items.push_back("");
+    return items;
+  }
   std::stringstream in(text);
   std::string item;
   while (std::getline(in, item, ',')) items.push_back(item);
@@ -40,7 +47,7 @@ void ParseFlags(int* argc, char*** argv, const std::string& usage, const char* s
   }
   gflags::HandleCommandLineHelpFlags();  // --version and friends
   if (*argc > 1) {
-    std::cerr << (*argv)[0] << ": error: unexpected argument '" << (*argv)[1] << "' (see --help)\n";
+    std::cerr << gflags::ProgramInvocationShortName() << ": error: unexpected argument '" << (*argv)[1] << "' (see --help)\n";
     std::exit(1);
   }
 }

@@ -15,6 +15,11 @@
 namespace pdlvo {
 namespace {
 
+// Bounds that keep hostile headers from overflowing sizes (a sweep of a
+// 128-beam LiDAR has a few million points).
+constexpr long long kMaxPoints = 1LL << 30;
+constexpr int kMaxFieldCount = 1 << 10;
+
 // What a PCD header says (the lines up to and including DATA).
 struct PcdHeader {
   std::vector<std::string> fields;
@@ -56,7 +61,14 @@ PcdHeader ReadHeader(std::ifstream& in, const std::string& path) {
         h.points = std::stoll(t[1]);
       } else if (key == "DATA" && t.size() == 2) {
         h.data = t[1];
-        h.data_offset = static_cast<std::size_t>(in.tellg());
+        const std::streamoff offset = in.tellg();
+        if (offset < 0) {
+          // DATA was the last line, without a newline: no data follows.
+          in.clear();
+          h.data_offset = static_cast<std::size_t>(std::filesystem::file_size(path));
+        } else {
+          h.data_offset = static_cast<std::size_t>(offset);
+        }
         break;
       } else if (key != "VERSION" && key != "VIEWPOINT") {
         throw FileError(path, "unexpected PCD header line '" + line + "'");
@@ -70,9 +82,20 @@ PcdHeader ReadHeader(std::ifstream& in, const std::string& path) {
   if (h.fields.empty() || h.sizes.size() != h.fields.size() || h.types.size() != h.fields.size() ||
       h.counts.size() != h.fields.size())
     throw FileError(path, "PCD header: FIELDS, SIZE, TYPE and COUNT disagree");
+  for (std::size_t f = 0; f < h.fields.size(); ++f) {
+    const int size = h.sizes[f];
+    if (size != 1 && size != 2 && size != 4 && size != 8)
+      throw FileError(path, "PCD header: SIZE of field '" + h.fields[f] + "' must be 1, 2, 4 or 8");
+    if (h.counts[f] < 1 || h.counts[f] > kMaxFieldCount)
+      throw FileError(path, "PCD header: bad COUNT of field '" + h.fields[f] + "'");
+    if (h.types[f] != 'F' && h.types[f] != 'I' && h.types[f] != 'U')
+      throw FileError(path, "PCD header: TYPE of field '" + h.fields[f] + "' must be F, I or U");
+  }
+  if (h.width < 0 || h.height < 0 || h.width > kMaxPoints || h.height > kMaxPoints)
+    throw FileError(path, "PCD header: bad WIDTH or HEIGHT");
+  if (h.width * h.height > kMaxPoints) throw FileError(path, "PCD header: too many points");
   if (h.points < 0) h.points = h.width * h.height;
-  if (h.width < 0 || h.height < 0 || h.points != h.width * h.height)
-    throw FileError(path, "PCD header: POINTS is not WIDTH x HEIGHT");
+  if (h.points != h.width * h.height) throw FileError(path, "PCD header: POINTS is not WIDTH x HEIGHT");
   return h;
 }
 
@@ -123,17 +146,18 @@ LidarScan ReadPcdScan(const std::string& path) {
   const std::size_t n = static_cast<std::size_t>(h.points);
 
   LidarScan scan;
-  scan.points.reserve(n);
   if (h.data == "binary") {
     std::size_t step = 0;
-    for (std::size_t f = 0; f < h.fields.size(); ++f) step += h.sizes[f] * h.counts[f];
+    for (std::size_t f = 0; f < h.fields.size(); ++f) step += static_cast<std::size_t>(h.sizes[f]) * h.counts[f];
     const std::size_t file_size = std::filesystem::file_size(path);
-    if (file_size < h.data_offset + n * step) {
+    const std::size_t available = file_size >= h.data_offset ? file_size - h.data_offset : 0;
+    if (n > available / step) {
       std::ostringstream msg;
-      msg << "truncated PCD: " << n << " points need " << n * step << " data bytes, the file has "
-          << file_size - h.data_offset;
+      msg << "truncated PCD: " << n << " points of " << step << " bytes need more than the " << available
+          << " data bytes the file has";
       throw FileError(path, msg.str());
     }
+    scan.points.reserve(n);
     std::vector<uint8_t> data(n * step);
     in.read(reinterpret_cast<char*>(data.data()), static_cast<std::streamsize>(data.size()));
     if (!in) throw FileError(path, "cannot read PCD data");
@@ -170,7 +194,19 @@ LidarScan ReadPcdScan(const std::string& path) {
     if (i < n) throw FileError(path, "truncated PCD: " + std::to_string(i) + " of " + std::to_string(n) + " points");
   } else if (h.data == "binary_compressed") {
     pcl::PCLPointCloud2 cloud;
-    if (pcl::PCDReader().read(path, cloud) < 0) throw FileError(path, "cannot decompress PCD data");
+    int status = -1;
+    try {
+      status = pcl::PCDReader().read(path, cloud);
+    } catch (const std::exception&) {
+      status = -1;
+    }
+    if (status < 0) throw FileError(path, "cannot decompress PCD data");
+    if (static_cast<std::size_t>(cloud.width) * cloud.height != n || cloud.point_step < 4u * num ||
+        cloud.data.size() < n * cloud.point_step)
+      throw FileError(path, "compressed PCD data does not match its header");
+    for (int f = 0; f < num; ++f) {
+      if (offsets[f] + 4 > static_cast<int>(cloud.point_step)) throw FileError(path, "bad PCD field layout");
+    }
     for (std::size_t i = 0; i < n; ++i) {
       float v[5];
       for (int f = 0; f < num; ++f) std::memcpy(&v[f], cloud.data.data() + i * cloud.point_step + offsets[f], 4);

@@ -8,8 +8,9 @@
 namespace pdlvo {
 
 // Raises InputError naming the file on a missing, truncated or malformed file,
-// on missing or non-float32 x/y/z/intensity fields and on NaN or inf
-// coordinates in a cloud that says it is dense.
+// on missing or non-float32 x/y/z/intensity fields, on impossible sizes in the
+// header, and on non-finite intensity or time. Points with non-finite
+// coordinates (missing returns of organised clouds) are dropped.
 LidarScan ReadPcdScan(const std::string& path);
 
 // Binary PCD; the field t is written when the scan has times.

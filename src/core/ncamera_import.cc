@@ -8,6 +8,8 @@
 namespace pdlvo {
 namespace {
 
+Rig ImportNCameraNodes(const std::string& path, const NCameraImportOptions& options);
+
 // An ncamera matrix: {rows: R, cols: C, data: [R*C numbers, row-major]}.
 std::vector<double> ReadMatrix(const YAML::Node& node, int rows, int cols, const std::string& where) {
   if (!node || !node.IsMap()) throw InputError(where + ": missing matrix");
@@ -21,16 +23,18 @@ std::vector<double> ReadMatrix(const YAML::Node& node, int rows, int cols, const
 
 RigCamera ReadNCamera(const YAML::Node& entry, int index, const std::string& path) {
   const std::string where = path + ": cameras[" + std::to_string(index) + "]";
-  if (!entry.IsMap() || !entry["camera"]) throw InputError(where + ": missing 'camera'");
+  if (!entry.IsMap() || !entry["camera"] || !entry["camera"].IsMap())
+    throw InputError(where + ": missing 'camera' map");
   const YAML::Node cam = entry["camera"];
   const std::string type = cam["type"] ? cam["type"].as<std::string>() : "";
   if (type != "pinhole") throw InputError(where + ": camera type '" + type + "' is not supported (pinhole only)");
   if (const YAML::Node distortion = cam["distortion"]) {
-    const YAML::Node params = distortion["parameters"];
-    if (params && params["data"]) {
-      for (const YAML::Node& v : params["data"]) {
-        if (v.as<double>() != 0.0) throw InputError(where + ": non-zero distortion is not supported");
-      }
+    // Only an explicitly all-zero distortion is acceptable: these images must be undistorted.
+    const YAML::Node params = distortion.IsMap() ? distortion["parameters"] : YAML::Node();
+    const YAML::Node data = params && params.IsMap() ? params["data"] : YAML::Node();
+    if (!data || !data.IsSequence()) throw InputError(where + ": distortion without parameter data");
+    for (const YAML::Node& v : data) {
+      if (v.as<double>() != 0.0) throw InputError(where + ": non-zero distortion is not supported");
     }
   }
   RigCamera out;
@@ -45,8 +49,8 @@ RigCamera ReadNCamera(const YAML::Node& entry, int index, const std::string& pat
   out.intrinsics.fy = k[1];
   out.intrinsics.cx = k[2];
   out.intrinsics.cy = k[3];
-  if (out.intrinsics.width <= 0 || out.intrinsics.height <= 0 || k[0] <= 0 || k[1] <= 0)
-    throw InputError(where + ": non-positive image size or focal length");
+  if (out.intrinsics.width < 2 || out.intrinsics.height < 2 || k[0] <= 0 || k[1] <= 0)
+    throw InputError(where + ": image smaller than 2x2 or non-positive focal length");
   const Eigen::Isometry3d T_body_cam =
       RigidTransformFromRowMajor(ReadMatrix(entry["T_B_C"], 4, 4, where + ": T_B_C"), where + ": T_B_C");
   out.T_cam_body = T_body_cam.inverse();
@@ -56,7 +60,18 @@ RigCamera ReadNCamera(const YAML::Node& entry, int index, const std::string& pat
 }  // namespace
 
 Rig ImportNCameraYaml(const std::string& path, const NCameraImportOptions& options) {
+  try {
+    return ImportNCameraNodes(path, options);
+  } catch (const YAML::Exception& e) {
+    throw FileError(path, std::string("malformed ncamera file: ") + e.what());
+  }
+}
+
+namespace {
+
+Rig ImportNCameraNodes(const std::string& path, const NCameraImportOptions& options) {
   const YAML::Node root = LoadYamlFile(path);
+  if (!root.IsMap()) throw FileError(path, "not an ncamera file (expected a map with 'cameras')");
   const YAML::Node cameras = root["cameras"];
   if (!cameras || !cameras.IsSequence() || cameras.size() == 0)
     throw FileError(path, "no 'cameras' list");
@@ -67,7 +82,11 @@ Rig ImportNCameraYaml(const std::string& path, const NCameraImportOptions& optio
   Rig rig;
   rig.T_body_lidar = options.T_body_lidar;
   rig.description = options.description;
-  for (int index : indices) {
+  for (std::size_t k = 0; k < indices.size(); ++k) {
+    const int index = indices[k];
+    for (std::size_t j = 0; j < k; ++j) {
+      if (indices[j] == index) throw FileError(path, "camera index " + std::to_string(index) + " is listed twice");
+    }
     if (index < 0 || index >= static_cast<int>(cameras.size()))
       throw FileError(path, "camera index " + std::to_string(index) + " does not exist (the file has " +
                                 std::to_string(cameras.size()) + ")");
@@ -77,5 +96,7 @@ Rig ImportNCameraYaml(const std::string& path, const NCameraImportOptions& optio
   }
   return rig;
 }
+
+}  // namespace
 
 }  // namespace pdlvo

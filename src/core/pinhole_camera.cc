@@ -23,7 +23,7 @@ bool PinholeCamera::IsInside(const Eigen::Vector2d& uv, double border) const {
 }
 
 PinholeCamera PinholeCamera::AtLevel(int level) const {
-  CHECK_GE(level, 0);
+  CHECK(level >= 0 && level < 30) << level;
   const double s = 1.0 / static_cast<double>(1 << level);
   PinholeCamera c;
   c.width = width >> level;
@@ -36,19 +36,15 @@ PinholeCamera PinholeCamera::AtLevel(int level) const {
 }
 
 Eigen::Vector2d PinholeCamera::ToLevel(const Eigen::Vector2d& uv0, int level) {
+  CHECK(level >= 0 && level < 30) << level;
   const double s = 1.0 / static_cast<double>(1 << level);
   return (uv0.array() + 0.5) * s - 0.5;
 }
 
 Eigen::Vector2d PinholeCamera::FromLevel(const Eigen::Vector2d& uvk, int level) {
+  CHECK(level >= 0 && level < 30) << level;
   const double s = static_cast<double>(1 << level);
   return (uvk.array() + 0.5) * s - 0.5;
-}
-
-Eigen::Matrix3d PinholeCamera::K() const {
-  Eigen::Matrix3d k;
-  k << fx, 0.0, cx, 0.0, fy, cy, 0.0, 0.0, 1.0;
-  return k;
 }
 
 }  // namespace pdlvo

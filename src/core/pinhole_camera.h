@@ -39,8 +39,6 @@ struct PinholeCamera {
   // Pixel coordinate conversions between level 0 and level `level`.
   static Eigen::Vector2d ToLevel(const Eigen::Vector2d& uv0, int level);
   static Eigen::Vector2d FromLevel(const Eigen::Vector2d& uvk, int level);
-
-  Eigen::Matrix3d K() const;
 };
 
 }  // namespace pdlvo

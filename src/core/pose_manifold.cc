@@ -1,21 +1,6 @@
 #include "core/pose_manifold.h"
 
 namespace pdlvo {
-namespace {
-
-// Matrix of left quaternion multiplication restricted to a pure-vector right
-// factor: q (x) [v; 0] == LeftVectorProduct(q) * v, rows ordered (x, y, z, w).
-Eigen::Matrix<double, 4, 3> LeftVectorProduct(const Eigen::Quaterniond& q) {
-  const double x = q.x(), y = q.y(), z = q.z(), w = q.w();
-  Eigen::Matrix<double, 4, 3> m;
-  m << w, -z, y,   //
-      z, w, -x,    //
-      -y, x, w,    //
-      -x, -y, -z;
-  return m;
-}
-
-}  // namespace
 
 bool PoseManifold::Plus(const double* x, const double* delta, double* x_plus_delta) const {
   Eigen::Map<const Eigen::Vector3d> t(x);
@@ -36,7 +21,7 @@ Eigen::Matrix<double, 7, 6, Eigen::RowMajor> PoseManifold::PlusJacobianAt(const 
   Eigen::Matrix<double, 7, 6, Eigen::RowMajor> J = Eigen::Matrix<double, 7, 6, Eigen::RowMajor>::Zero();
   // dt/drho = R;  dq/dphi = 1/2 q (x) [I; 0] (Exp(phi) ~= [phi / 2; 1]).
   J.topLeftCorner<3, 3>() = q.toRotationMatrix();
-  J.bottomRightCorner<4, 3>() = 0.5 * LeftVectorProduct(q);
+  J.bottomRightCorner<4, 3>() = 0.5 * QuaternionLeftVectorProduct(q);
   return J;
 }
 
@@ -62,10 +47,10 @@ bool PoseManifold::Minus(const double* y, const double* x, double* y_minus_x) co
 Eigen::Matrix<double, 6, 7, Eigen::RowMajor> PoseManifold::MinusJacobianAt(const double* x) {
   Eigen::Map<const Eigen::Quaterniond> q(x + 3);
   Eigen::Matrix<double, 6, 7, Eigen::RowMajor> J = Eigen::Matrix<double, 6, 7, Eigen::RowMajor>::Zero();
-  // drho/dt = R^T;  dphi/dq = 2 vec(q^* (x) dq), whose rows are 2 LeftVectorProduct(q)^T
+  // drho/dt = R^T;  dphi/dq = 2 vec(q^* (x) dq), whose rows are 2 QuaternionLeftVectorProduct(q)^T
   // (the radial direction dq ~ q maps to 0, as the logarithm ignores scale).
   J.topLeftCorner<3, 3>() = q.toRotationMatrix().transpose();
-  J.bottomRightCorner<3, 4>() = 2.0 * LeftVectorProduct(q).transpose();
+  J.bottomRightCorner<3, 4>() = 2.0 * QuaternionLeftVectorProduct(q).transpose();
   return J;
 }
 

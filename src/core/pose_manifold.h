@@ -28,6 +28,29 @@ class PoseManifold final : public ceres::Manifold {
   // J_ambient = J_tangent * MinusJacobian(x).
   static Eigen::Matrix<double, 7, 6, Eigen::RowMajor> PlusJacobianAt(const double* x);
   static Eigen::Matrix<double, 6, 7, Eigen::RowMajor> MinusJacobianAt(const double* x);
+
+  // J_tangent * MinusJacobian(x) using its block structure [R^T, 0; 0, 2 L(q)^T],
+  // for callers that already hold R and q of x.
+  template <int Rows>
+  static Eigen::Matrix<double, Rows, 7> Lift(const Eigen::Matrix<double, Rows, 6>& J_tangent,
+                                             const Eigen::Matrix3d& R, const Eigen::Quaterniond& q) {
+    Eigen::Matrix<double, Rows, 7> J;
+    J.template leftCols<3>().noalias() = J_tangent.template leftCols<3>() * R.transpose();
+    J.template rightCols<4>().noalias() =
+        (2.0 * J_tangent.template rightCols<3>()) * QuaternionLeftVectorProduct(q).transpose();
+    return J;
+  }
+
+  // q (x) [v; 0] == QuaternionLeftVectorProduct(q) * v, rows ordered (x, y, z, w).
+  static Eigen::Matrix<double, 4, 3> QuaternionLeftVectorProduct(const Eigen::Quaterniond& q) {
+    const double x = q.x(), y = q.y(), z = q.z(), w = q.w();
+    Eigen::Matrix<double, 4, 3> m;
+    m << w, -z, y,  //
+        z, w, -x,   //
+        -y, x, w,   //
+        -x, -y, -z;
+    return m;
+  }
 };
 
 }  // namespace pdlvo

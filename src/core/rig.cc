@@ -15,6 +15,8 @@ namespace {
 
 constexpr double kRotationTolerance = 1e-5;
 
+Rig ReadRigYamlNodes(const std::string& path);
+
 std::vector<double> ToRowMajor(const Eigen::Isometry3d& T) {
   std::vector<double> m(16);
   const Eigen::Matrix4d M = T.matrix();
@@ -34,7 +36,7 @@ RigCamera ReadCamera(const YAML::Node& node, const std::string& where, const std
   K.fy = map.GetDouble("fy");
   K.cx = map.GetDouble("cx");
   K.cy = map.GetDouble("cy");
-  if (K.width <= 0 || K.height <= 0) throw InputError(where + ": width and height must be positive");
+  if (K.width < 2 || K.height < 2) throw InputError(where + ": width and height must be at least 2 pixels");
   if (K.fx <= 0 || K.fy <= 0) throw InputError(where + ": fx and fy must be positive");
   const Eigen::Isometry3d T_body_cam =
       RigidTransformFromRowMajor(map.GetDoubles("T_body_cam", 16), where + ": T_body_cam");
@@ -68,7 +70,8 @@ Eigen::Isometry3d RigidTransformFromRowMajor(const std::vector<double>& m, const
     throw InputError(where + ": last row must be 0 0 0 1");
   const Eigen::Matrix3d R = M.topLeftCorner<3, 3>();
   const double orthonormality = (R * R.transpose() - Eigen::Matrix3d::Identity()).norm();
-  if (orthonormality > kRotationTolerance || R.determinant() < 0.0) {
+  if (R.determinant() < 0.0) throw InputError(where + ": rotation is a reflection (det < 0)");
+  if (orthonormality > kRotationTolerance) {
     std::ostringstream msg;
     msg << where << ": rotation is not orthonormal (|R R^T - I| = " << orthonormality << ")";
     throw InputError(msg.str());
@@ -77,6 +80,16 @@ Eigen::Isometry3d RigidTransformFromRowMajor(const std::vector<double>& m, const
 }
 
 Rig ReadRigYaml(const std::string& path) {
+  try {
+    return ReadRigYamlNodes(path);
+  } catch (const YAML::Exception& e) {
+    throw FileError(path, std::string("malformed rig file: ") + e.what());
+  }
+}
+
+namespace {
+
+Rig ReadRigYamlNodes(const std::string& path) {
   const YAML::Node root = LoadYamlFile(path);
   StrictYamlMap map(root, path);
   const std::filesystem::path folder = std::filesystem::path(path).parent_path();
@@ -92,8 +105,14 @@ Rig ReadRigYaml(const std::string& path) {
   lidar.RejectUnknownKeys();
   rig.description = map.GetString("description", "");
   map.RejectUnknownKeys();
+  for (int i = 0; i < rig.num_cameras(); ++i)
+    for (int j = 0; j < i; ++j)
+      if (rig.cameras[i].name == rig.cameras[j].name)
+        throw FileError(path, "two cameras are named '" + rig.cameras[i].name + "'");
   return rig;
 }
+
+}  // namespace
 
 void WriteRigYaml(const Rig& rig, const std::string& path) {
   YAML::Emitter out;

@@ -1,18 +1,25 @@
 #include "core/yaml_util.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
 namespace pdlvo {
 
 YAML::Node LoadYamlFile(const std::string& path) {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) {
+    throw FileError(path, std::filesystem::exists(path, error) ? "not a regular file" : "cannot open file (does not exist)");
+  }
   std::ifstream in(path);
   if (!in) throw FileError(path, "cannot open file");
   try {
     return YAML::Load(in);
   } catch (const YAML::Exception& e) {
     throw FileError(path, std::string("YAML syntax error: ") + e.what());
+  } catch (const std::exception& e) {
+    throw FileError(path, std::string("cannot read file: ") + e.what());
   }
 }
 
@@ -106,6 +113,7 @@ std::vector<double> StrictYamlMap::GetDoubles(const std::string& key, int count)
 void StrictYamlMap::RejectUnknownKeys() const {
   std::string unknown;
   for (const auto& item : node_) {
+    if (!item.first.IsScalar()) throw InputError(where_ + ": a key that is not a plain name");
     const std::string key = item.first.as<std::string>();
     if (!used_.count(key)) unknown += (unknown.empty() ? "'" : ", '") + key + "'";
   }

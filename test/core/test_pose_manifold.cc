@@ -60,6 +60,9 @@ TEST(PoseManifold, LiftedJacobianGivesTheTangentJacobianBack) {
     const Eigen::Matrix<double, 8, 6> J_tangent = Eigen::Matrix<double, 8, 6>::Random();
     const Eigen::Matrix<double, 8, 7> J_ambient = J_tangent * PoseManifold::MinusJacobianAt(x.data());
     EXPECT_LT((J_ambient * PoseManifold::PlusJacobianAt(x.data()) - J_tangent).norm(), 1e-13);
+    // The block-structured lift computes the same product.
+    const Eigen::Quaterniond q(x[6], x[3], x[4], x[5]);
+    EXPECT_LT((PoseManifold::Lift<8>(J_tangent, q.toRotationMatrix(), q) - J_ambient).norm(), 1e-13);
   }
 }
 

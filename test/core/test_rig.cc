@@ -107,7 +107,12 @@ TEST(Rig, BadInputRaisesErrorsNamingTheFileAndTheFault) {
       {"not_rigid", Replace(kOneCameraRig, "0, 0, 1, 0.1", "0, 0, 1.1, 0.1"), "orthonormal"},
       {"short_matrix", Replace(kOneCameraRig, "0, 0, 1, 0.1,", ""), "16"},
       {"missing_fx", Replace(kOneCameraRig, "    fx: 50\n", ""), "fx"},
-      {"zero_width", Replace(kOneCameraRig, "width: 64", "width: 0"), "positive"},
+      {"zero_width", Replace(kOneCameraRig, "width: 64", "width: 0"), "at least 2"},
+      {"one_pixel", Replace(kOneCameraRig, "height: 48", "height: 1"), "at least 2"},
+      {"reflection", Replace(kOneCameraRig, "0, -1, 0, 0.3", "0, 1, 0, 0.3"), "reflection"},
+      {"duplicate", Replace(kOneCameraRig, "lidar:", std::string(kOneCameraRig).substr(8, std::string(kOneCameraRig).find("lidar:") - 8) + "lidar:"), "two cameras are named 'front'"},
+      {"list_key", Replace(kOneCameraRig, "    fx: 50", "    fx: 50\n    [a]: 2"), "not a plain name"},
+      {"scalar_camera", Replace(kOneCameraRig, "lidar:", "  - 5\nlidar:"), "cameras[1]"},
       {"no_lidar", Replace(kOneCameraRig, "lidar:", "lidar_typo:"), "lidar"},
       {"missing_mask", Replace(kOneCameraRig, "    T_body_cam", "    mask: nope.png\n    T_body_cam"), "nope.png"},
       {"syntax", "cameras: [\n", "YAML"},
@@ -131,6 +136,7 @@ TEST(Rig, MaskOfTheWrongSizeIsAnError) {
 TEST(NCameraImport, ShippedNcltRigIsTheImportOfTheRealCalibration) {
   NCameraImportOptions options;
   options.camera_indices = {1, 2, 3, 4, 5};
+  options.name_prefix = "lb3_cam";
   const Rig imported = ImportNCameraYaml(kNCameraFile, options);
   const Rig shipped = ReadRigYaml(kShippedRig);
   ASSERT_EQ(imported.num_cameras(), 5);
@@ -173,11 +179,38 @@ TEST(NCameraImport, HorizontalCamerasLookAroundTheHorizon72DegreesApart) {
   }
 }
 
-TEST(NCameraImport, BadIndexIsAnError) {
+TEST(NCameraImport, BadInputIsAnErrorNamingTheFile) {
+  auto message_of = [](const std::string& path, const NCameraImportOptions& options) {
+    try {
+      ImportNCameraYaml(path, options);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
   NCameraImportOptions options;
   options.camera_indices = {7};
-  EXPECT_THROW(ImportNCameraYaml(kNCameraFile, options), InputError);
-  EXPECT_THROW(ImportNCameraYaml("/nonexistent/ncamera.yaml", {}), InputError);
+  EXPECT_NE(message_of(kNCameraFile, options).find("nclt_ladybug3_ncamera_downscaled.yaml: camera index 7"),
+            std::string::npos);
+  options.camera_indices = {1, 1};
+  EXPECT_NE(message_of(kNCameraFile, options).find("listed twice"), std::string::npos);
+  EXPECT_NE(message_of("/nonexistent/ncamera.yaml", {}).find("/nonexistent/ncamera.yaml"), std::string::npos);
+  testing::TempDir dir;
+  EXPECT_NE(message_of(dir.path(), {}).find("not a regular file"), std::string::npos);
+  const std::vector<std::string> malformed = {
+      "just a scalar\n",
+      "cameras:\n  - camera: 5\n",
+      "cameras:\n  - camera: {type: [a]}\n",
+      "cameras:\n  - camera: {type: pinhole, distortion: 7, image_width: 10, image_height: 10}\n",
+      "cameras:\n  - camera: {type: pinhole, image_width: x, image_height: 10}\n",
+      "cameras:\n  - camera: {type: pinhole, image_width: 10, image_height: 10, intrinsics: {rows: 4, cols: 1, "
+      "data: [1, 1, 5, 5]}}\n    T_B_C: 3\n",
+  };
+  for (std::size_t i = 0; i < malformed.size(); ++i) {
+    const std::string name = "bad" + std::to_string(i) + ".yaml";
+    dir.Write(name, malformed[i]);
+    EXPECT_NE(message_of(dir.File(name), {}).find(name + ": "), std::string::npos) << malformed[i];
+  }
 }
 
 }  // namespace

@@ -136,6 +136,29 @@ TEST(Sequence, NonDenseAsciiPcdDropsNaNPoints) {
   EXPECT_THROW(ReadPcdScan(dir.File("c.pcd")), InputError);
 }
 
+TEST(Sequence, HostilePcdHeadersAreErrorsNotCrashes) {
+  testing::TempDir dir;
+  const std::string fields4 = "FIELDS x y z intensity\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"negative_size", "FIELDS x y z intensity pad\nSIZE 4 4 4 4 -16\nTYPE F F F F U\nCOUNT 1 1 1 1 1\n"
+                        "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA binary\n"},
+      {"negative_count", "FIELDS pad x y z intensity\nSIZE 4 4 4 4 4\nTYPE F F F F F\nCOUNT -5 1 1 1 1\n"
+                         "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3 4 5\n"},
+      {"overflow", fields4 + "WIDTH 4294967296\nHEIGHT 4294967296\nDATA binary\n"},
+      {"huge_points", fields4 + "WIDTH 1000000000\nHEIGHT 1\nPOINTS 1000000000\nDATA binary\n"},
+      {"bad_type", "FIELDS x y z intensity\nSIZE 4 4 4 4\nTYPE F F F Q\nCOUNT 1 1 1 1\n"
+                   "WIDTH 1\nHEIGHT 1\nDATA ascii\n1 2 3 4\n"},
+      {"no_newline", fields4 + "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA binary"},
+      {"points_mismatch", fields4 + "WIDTH 2\nHEIGHT 1\nPOINTS 3\nDATA binary\n"},
+      {"unknown_data", fields4 + "WIDTH 0\nHEIGHT 1\nDATA zip\n"},
+  };
+  for (const auto& [name, text] : cases) {
+    dir.Write(name + ".pcd", text);
+    const std::string message = ErrorOf([&] { ReadPcdScan(dir.File(name + ".pcd")); });
+    EXPECT_NE(message.find(name + ".pcd: "), std::string::npos) << name << ": " << message;
+  }
+}
+
 TEST(Sequence, BadInputRaisesErrorsNamingTheFileAndTheFault) {
   testing::TempDir dir;
   std::mt19937 rng(3);

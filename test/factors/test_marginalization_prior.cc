@@ -6,6 +6,7 @@
 #include <Eigen/Eigenvalues>
 #include <random>
 
+#include "core/errors.h"
 #include "core/pose_manifold.h"
 #include "testing/random_pose.h"
 
@@ -47,7 +48,7 @@ PriorCase MakeCase(std::mt19937& rng, int blocks, int nullity) {
     c.x0.push_back(PoseToVector(testing::RandomPose(rng, 3.0)));
     ids.push_back(10 + i);
   }
-  c.prior = MarginalizationPrior::FromInformation(c.H, c.g, ids, c.x0, 1e-9);
+  c.prior = MarginalizationPrior::FromInformation(c.H, c.g, ids, c.x0);
   return c;
 }
 
@@ -119,16 +120,47 @@ TEST(MarginalizationPrior, JacobianIsJ0TimesMinusJacobianAtX0AndPassesTheGradien
   EXPECT_TRUE(checker.Probe(px, 1e-7, &results)) << results.error_log;
 }
 
+TEST(MarginalizationPrior, ThresholdIsRelativeToTheLargestEigenvalue) {
+  // A photometric-scale H (1e8) whose null direction holds round-off (1e-3):
+  // that direction must be dropped like an exact zero.
+  std::mt19937 rng(5);
+  Eigen::MatrixXd null_space;
+  Eigen::MatrixXd H = 1e8 * RandomPsd(rng, 12, 6, &null_space);
+  H += 1e-3 * null_space * null_space.transpose();
+  const std::vector<Pose> x0(2, PoseToVector(Eigen::Isometry3d::Identity()));
+  EXPECT_EQ(MarginalizationPrior::FromInformation(H, Eigen::VectorXd::Zero(12), {1, 2}, x0)->rank(), 6);
+}
+
+TEST(MarginalizationPrior, NegatedQuaternionIsTheSamePose) {
+  std::mt19937 rng(6);
+  PriorCase c = MakeCase(rng, 2, 0);
+  std::vector<Pose> x = c.x0;
+  const PoseManifold manifold;
+  Vector6d d;
+  d << 0.1, -0.2, 0.05, 0.02, 0.03, -0.01;
+  manifold.Plus(c.x0[1].data(), d.data(), x[1].data());
+  const Eigen::VectorXd r = Evaluate(*c.prior, x);
+  std::vector<Pose> flipped = x;
+  flipped[1].tail<4>() *= -1.0;
+  EXPECT_LT((Evaluate(*c.prior, flipped) - r).norm(), 1e-9 * r.norm());
+  const PoseManifold m;
+  std::vector<const ceres::Manifold*> manifolds = {&m, &m};
+  const ceres::GradientChecker checker(c.prior.get(), &manifolds, ceres::NumericDiffOptions());
+  const double* px[2] = {flipped[0].data(), flipped[1].data()};
+  ceres::GradientChecker::ProbeResults results;
+  EXPECT_TRUE(checker.Probe(px, 1e-7, &results)) << results.error_log;
+}
+
 TEST(MarginalizationPrior, RejectsInconsistentInput) {
   std::mt19937 rng(4);
   Eigen::MatrixXd null_space;
   const Eigen::MatrixXd H = RandomPsd(rng, 12, 0, &null_space);
   const std::vector<Pose> x0(2, PoseToVector(Eigen::Isometry3d::Identity()));
-  EXPECT_THROW(MarginalizationPrior::FromInformation(H, Eigen::VectorXd::Zero(6), {1, 2}, x0), std::exception);
-  EXPECT_THROW(MarginalizationPrior::FromInformation(H, Eigen::VectorXd::Zero(12), {1}, x0), std::exception);
+  EXPECT_THROW(MarginalizationPrior::FromInformation(H, Eigen::VectorXd::Zero(6), {1, 2}, x0), InputError);
+  EXPECT_THROW(MarginalizationPrior::FromInformation(H, Eigen::VectorXd::Zero(12), {1}, x0), InputError);
   Eigen::MatrixXd bad = H;
   bad(0, 0) = NAN;
-  EXPECT_THROW(MarginalizationPrior::FromInformation(bad, Eigen::VectorXd::Zero(12), {1, 2}, x0), std::exception);
+  EXPECT_THROW(MarginalizationPrior::FromInformation(bad, Eigen::VectorXd::Zero(12), {1, 2}, x0), InputError);
 }
 
 }  // namespace

@@ -110,7 +110,7 @@ void CompareTracking(int host_cam, int target_cam, const std::array<Eigen::Vecto
     ASSERT_TRUE(analytic->Evaluate(params, r_a.data(), jac_a));
     ASSERT_TRUE(automatic->Evaluate(params, r_b.data(), jac_b));
     EXPECT_LT((r_a - r_b).cwiseAbs().maxCoeff(), 1e-10);
-    if (r_a[0] == kOutsideResidual) continue;
+    if (r_a[0] == obs.OutsideResidual(0)) continue;
     const Eigen::Matrix<double, N, 6> Ta = Tangent<N>(J_a, x.data()), Tb = Tangent<N>(J_b, x.data());
     EXPECT_LT((Ta - Tb).norm(), 1e-6 * std::max(1.0, Tb.norm())) << "trial " << trial;
     ++compared;
@@ -139,7 +139,7 @@ void CompareBA(int host_cam, int target_cam, const std::array<Eigen::Vector2d, N
     ASSERT_TRUE(analytic->Evaluate(params, r_a.data(), jac_a));
     ASSERT_TRUE(automatic->Evaluate(params, r_b.data(), jac_b));
     EXPECT_LT((r_a - r_b).cwiseAbs().maxCoeff(), 1e-9);
-    if (r_a[0] == kOutsideResidual) continue;
+    if (r_a[0] == obs.OutsideResidual(0)) continue;
     const auto Tk_a = Tangent<N>(Jk_a, xk.data()), Tk_b = Tangent<N>(Jk_b, xk.data());
     const auto Tf_a = Tangent<N>(Jf_a, xf.data()), Tf_b = Tangent<N>(Jf_b, xf.data());
     EXPECT_LT((Tk_a - Tk_b).norm(), 1e-6 * std::max(1.0, Tk_b.norm())) << "trial " << trial;
@@ -266,11 +266,11 @@ TEST(PhotometricFactor, LeavingTheImageCannotLowerTheCost) {
     double* jac[1] = {J.data()};
     factor->Evaluate(params, r, jac);
     const double cost = Eigen::Map<Eigen::Matrix<double, 8, 1>>(r).squaredNorm();
-    if (r[0] == kOutsideResidual) {
+    if (r[0] == obs.OutsideResidual(0)) {
       left = true;
       EXPECT_EQ(J.norm(), 0.0);
       EXPECT_GE(cost, worst_inside);
-      for (double value : r) EXPECT_EQ(value, kOutsideResidual);
+      for (int m = 0; m < 8; ++m) EXPECT_EQ(r[m], obs.OutsideResidual(m));
     } else {
       worst_inside = std::max(worst_inside, cost);
     }
@@ -281,7 +281,32 @@ TEST(PhotometricFactor, LeavingTheImageCannotLowerTheCost) {
   const double* params[1] = {behind};
   double r[8];
   factor->Evaluate(params, r, nullptr);
-  EXPECT_EQ(r[0], kOutsideResidual);
+  EXPECT_EQ(r[0], obs.OutsideResidual(0));
+}
+
+TEST(PhotometricFactor, OutsideResidualBoundsEveryInsideResidualUnderBrightnessChange) {
+  // a * h + b above 255 against a black target: |r| = 310 inside; outside must
+  // not be cheaper.
+  const TestScene black(ImageF(kHeight, kWidth, 0.0f));
+  const TestScene white(ImageF(kHeight, kWidth, 255.0f));
+  std::mt19937 rng(12);
+  for (const TestScene* scene : {&black, &white}) {
+    auto obs = RandomObservation<1>(rng, *scene, 0, 0, Eigen::Isometry3d::Identity(), SinglePixelPattern());
+    for (double h : {0.0, 250.0}) {
+      for (double a : {0.5, 1.2}) {
+        for (double b : {-30.0, 10.0}) {
+          obs.host_intensities[0] = h;
+          obs.a = a;
+          obs.b = b;
+          const double x[7] = {0, 0, 0, 0, 0, 0, 1};
+          const double* params[1] = {x};
+          double inside;
+          MakeTrackingFactor<1>(obs)->Evaluate(params, &inside, nullptr);
+          EXPECT_GE(obs.OutsideResidual(0), std::abs(inside));
+        }
+      }
+    }
+  }
 }
 
 TEST(PhotometricFactor, MaskedPixelsCountAsOutside) {
@@ -294,10 +319,26 @@ TEST(PhotometricFactor, MaskedPixelsCountAsOutside) {
   double r;
   obs.target_mask = &all_valid;
   MakeTrackingFactor<1>(obs)->Evaluate(params, &r, nullptr);
-  EXPECT_NE(r, kOutsideResidual);
+  EXPECT_NE(r, obs.OutsideResidual(0));
   obs.target_mask = &none_valid;
   MakeTrackingFactor<1>(obs)->Evaluate(params, &r, nullptr);
-  EXPECT_EQ(r, kOutsideResidual);
+  EXPECT_EQ(r, obs.OutsideResidual(0));
+  // One masked pixel among the four the interpolation reads is enough.
+  const Eigen::Vector2d uv = obs.host_pixel;  // identity pose, same camera: lands where it started
+  for (int dy = 0; dy < 2; ++dy) {
+    for (int dx = 0; dx < 2; ++dx) {
+      cv::Mat1b one_masked = all_valid.clone();
+      one_masked(static_cast<int>(uv.y()) + dy, static_cast<int>(uv.x()) + dx) = 0;
+      obs.target_mask = &one_masked;
+      MakeTrackingFactor<1>(obs)->Evaluate(params, &r, nullptr);
+      EXPECT_EQ(r, obs.OutsideResidual(0)) << dx << " " << dy;
+    }
+  }
+  cv::Mat1b far_masked = all_valid.clone();
+  far_masked(static_cast<int>(uv.y()) + 3, static_cast<int>(uv.x())) = 0;
+  obs.target_mask = &far_masked;
+  MakeTrackingFactor<1>(obs)->Evaluate(params, &r, nullptr);
+  EXPECT_NE(r, obs.OutsideResidual(0));
 }
 
 }  // namespace
