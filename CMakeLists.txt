@@ -40,6 +40,7 @@ set(PDLVO_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Read-only share
 set(PDLVO_DATA_DIR "${CMAKE_SOURCE_DIR}/data")
 
 add_subdirectory(src/core)
+add_subdirectory(src/synthetic)
 add_subdirectory(factors)
 add_subdirectory(tools)
 

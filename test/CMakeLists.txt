@@ -14,4 +14,5 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(factors)
+add_subdirectory(synthetic)
 add_subdirectory(tools)

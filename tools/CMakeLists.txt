@@ -6,3 +6,6 @@ target_link_libraries(pdlvo_eval PRIVATE pdlvo_tool_common)
 
 add_executable(pdlvo_import_rig pdlvo_import_rig.cc)
 target_link_libraries(pdlvo_import_rig PRIVATE pdlvo_tool_common)
+
+add_executable(pdlvo_synth pdlvo_synth.cc)
+target_link_libraries(pdlvo_synth PRIVATE pdlvo_tool_common pdlvo_synthetic)

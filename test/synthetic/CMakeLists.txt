@@ -1,0 +1,4 @@
+pdlvo_add_gtest(test_scene SOURCES test_scene.cc LIBS pdlvo_synthetic)
+pdlvo_add_gtest(test_texture SOURCES test_texture.cc LIBS pdlvo_synthetic)
+pdlvo_add_gtest(test_lidar_simulator SOURCES test_lidar_simulator.cc LIBS pdlvo_synthetic)
+pdlvo_add_gtest(test_synthesizer SOURCES test_synthesizer.cc LIBS pdlvo_synthetic)

@@ -1,0 +1,53 @@
+// Renders a synthetic panoramic camera + LiDAR sequence with ground truth.
+#include <gflags/gflags.h>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+#include "core/errors.h"
+#include "synthetic/scenario.h"
+#include "synthetic/synthesizer.h"
+#include "tool_common.h"
+
+DEFINE_string(scenario, "data/scenarios/campus_day.yaml", "Scenario file (data/scenarios/*.yaml).");
+DEFINE_string(out, "", "Output sequence folder (created). Required.");
+DEFINE_int32(frames, -1, "Number of frames (default: the scenario's).");
+DEFINE_int32(seed, -1, "Seed of world, motion, noise (default: the scenario's).");
+DEFINE_double(scale, 1.0, "Image scale in (0, 1]: shrinks images and intrinsics (0.5 for quick tests).");
+DEFINE_bool(write_depth, false, "Also write ground-truth depth: depth/cam<i>/<index>.png, 16-bit, millimetres, 0 = sky.");
+DEFINE_int32(num_threads, 2, "Rendering threads (the output does not depend on it).");
+
+int main(int argc, char** argv) {
+  pdlvo::tools::ParseFlags(
+      &argc, &argv,
+      "pdlvo_synth --scenario=data/scenarios/NAME.yaml --out=DIR [--frames=N] [--seed=S] [--scale=F] [--write_depth]\n"
+      "Renders a synthetic sequence in the pdlvo format: images of every rig camera, LiDAR sweeps,\n"
+      "groundtruth.tum (T_w_body, w = body frame of the first frame) and meta.yaml. Same seed and flags\n"
+      "give identical files. Progress goes to stderr.",
+      __FILE__);
+  return pdlvo::tools::RunTool("pdlvo_synth", [] {
+    if (FLAGS_out.empty()) throw pdlvo::InputError("--out is required (see --help)");
+    if (FLAGS_num_threads < 1) throw pdlvo::InputError("--num_threads must be at least 1");
+    pdlvo::synthetic::Scenario scenario = pdlvo::synthetic::ReadScenarioYaml(FLAGS_scenario);
+    if (FLAGS_seed >= 0) {
+      scenario.seed = static_cast<unsigned>(FLAGS_seed);
+      scenario.world.seed = scenario.seed;
+      scenario.motion.seed = scenario.seed;
+    }
+    pdlvo::synthetic::SynthesisOptions options;
+    options.frames = FLAGS_frames;
+    options.scale = FLAGS_scale;
+    options.write_depth = FLAGS_write_depth;
+    options.num_threads = FLAGS_num_threads;
+    const auto start = std::chrono::steady_clock::now();
+    options.progress = [start](int done, int total) {
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::fprintf(stderr, "\rpdlvo_synth: frame %d/%d (%.2f s/frame)", done, total, s / done);
+      if (done == total) std::fprintf(stderr, "\n");
+    };
+    pdlvo::synthetic::SynthesizeSequence(scenario, FLAGS_out, options);
+    std::cout << "wrote " << FLAGS_out << "\n";
+    return 0;
+  });
+}
