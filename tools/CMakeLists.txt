@@ -9,3 +9,6 @@ target_link_libraries(pdlvo_import_rig PRIVATE pdlvo_tool_common)
 
 add_executable(pdlvo_synth pdlvo_synth.cc)
 target_link_libraries(pdlvo_synth PRIVATE pdlvo_tool_common pdlvo_synthetic)
+
+add_executable(pdlvo_associate pdlvo_associate.cc)
+target_link_libraries(pdlvo_associate PRIVATE pdlvo_tool_common pdlvo_odometry)

@@ -39,6 +39,16 @@ class JsonObjectWriter {
   void AddBool(const std::string& key, bool value) {
     members_.emplace_back(key, value ? "true" : "false");
   }
+  // A list of objects, for nested results.
+  void AddObjectArray(const std::string& key, const std::vector<JsonObjectWriter>& objects) {
+    std::string text = "[";
+    for (size_t i = 0; i < objects.size(); ++i) {
+      std::string item = objects[i].ToString();
+      item.pop_back();  // the trailing newline
+      text += (i == 0 ? "" : ", ") + item;
+    }
+    members_.emplace_back(key, text + "]");
+  }
 
   // The object, one member a line, ending with a newline.
   std::string ToString() const {

@@ -117,6 +117,9 @@ void SynthesizeSequence(const Scenario& scenario, const std::string& out_dir, co
     }
     std::mt19937_64 lidar_rng(static_cast<uint64_t>(scenario.seed) * 7777777ULL + static_cast<uint64_t>(k));
     frame.scan = SimulateSweep(scene, T_scene_sensor, t, scenario.lidar, scenario.lidar_sweep, T_out_sensor, lidar_rng);
+    // Without motion distortion the sweep is as if taken at one instant:
+    // per-point times would invite a deskew that has nothing to correct.
+    if (!scenario.lidar_sweep.motion_distortion) frame.scan.time.clear();
     writer.WriteFrame(frame);
     ground_truth.Append(StampedPose{t, T_w_scene * trajectory.T_scene_body(t)});
     if (options.progress) options.progress(k + 1, frames);

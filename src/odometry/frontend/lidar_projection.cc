@@ -1,0 +1,70 @@
+#include "odometry/frontend/lidar_projection.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pdlvo {
+
+LidarScan DeskewScan(const LidarScan& scan, const Vector6d& twist_lidar) {
+  if (!scan.has_time()) return scan;
+  LidarScan out = scan;
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    const auto& p = scan.points[i];
+    const Eigen::Vector3d q = SE3Exp(static_cast<double>(scan.time[i]) * twist_lidar) * Eigen::Vector3d(p.x, p.y, p.z);
+    out.points[i].x = static_cast<float>(q.x());
+    out.points[i].y = static_cast<float>(q.y());
+    out.points[i].z = static_cast<float>(q.z());
+    out.time[i] = 0.0f;
+  }
+  return out;
+}
+
+std::vector<std::vector<LidarProjection>> ProjectScan(const LidarScan& scan, const Rig& rig,
+                                                      const ProjectionOptions& options) {
+  std::vector<std::vector<LidarProjection>> out(rig.num_cameras());
+  for (int c = 0; c < rig.num_cameras(); ++c) {
+    const RigCamera& cam = rig.cameras[c];
+    const PinholeCamera& K = cam.intrinsics;
+    const Eigen::Isometry3d T_cam_lidar = cam.T_cam_body * rig.T_body_lidar;
+    std::vector<LidarProjection> candidates;
+    for (std::size_t i = 0; i < scan.size(); ++i) {
+      const auto& p = scan.points[i];
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+      const Eigen::Vector3d q = T_cam_lidar * Eigen::Vector3d(p.x, p.y, p.z);
+      if (q.z() < options.min_depth_m || q.z() > options.max_depth_m) continue;
+      const Eigen::Vector2d uv = K.Project(q);
+      if (!K.IsInside(uv)) continue;
+      if (!cam.mask.empty() && cam.mask.at<uint8_t>(static_cast<int>(uv.y() + 0.5), static_cast<int>(uv.x() + 0.5)) == 0)
+        continue;
+      candidates.push_back({uv, q.z(), static_cast<int>(i)});
+    }
+    // Occlusion: nearest depth in a window, from a coarse grid of buckets.
+    const double r = options.occlusion_radius_px;
+    const int cell = std::max(1, static_cast<int>(std::ceil(r)));
+    const int gw = K.width / cell + 1, gh = K.height / cell + 1;
+    std::vector<std::vector<int>> buckets(static_cast<std::size_t>(gw) * gh);
+    for (int k = 0; k < static_cast<int>(candidates.size()); ++k) {
+      const auto& c_k = candidates[k];
+      buckets[static_cast<int>(c_k.pixel.y() / cell) * gw + static_cast<int>(c_k.pixel.x() / cell)].push_back(k);
+    }
+    for (const LidarProjection& p : candidates) {
+      const int bx = static_cast<int>(p.pixel.x() / cell), by = static_cast<int>(p.pixel.y() / cell);
+      bool hidden = false;
+      for (int y = std::max(0, by - 1); y <= std::min(gh - 1, by + 1) && !hidden; ++y) {
+        for (int x = std::max(0, bx - 1); x <= std::min(gw - 1, bx + 1) && !hidden; ++x) {
+          for (int k : buckets[y * gw + x]) {
+            const LidarProjection& o = candidates[k];
+            if (o.depth < p.depth * (1.0 - options.occlusion_ratio) && (o.pixel - p.pixel).squaredNorm() <= r * r) {
+              hidden = true;
+              break;
+            }
+          }
+        }
+      }
+      if (!hidden) out[c].push_back(p);
+    }
+  }
+  return out;
+}
+
+}  // namespace pdlvo

@@ -1,0 +1,42 @@
+#pragma once
+// LiDAR-to-camera data association: the scan (optionally deskewed) projected
+// into every camera, keeping projections in front of the camera, inside the
+// image and its mask, and not hidden behind a nearer surface.
+#include <vector>
+
+#include "core/lidar_scan.h"
+#include "core/rig.h"
+#include "core/se3.h"
+
+namespace pdlvo {
+
+struct LidarProjection {
+  Eigen::Vector2d pixel;  // level 0, sub-pixel
+  double depth;           // z in the camera
+  int point_index;        // into the (deskewed) scan
+};
+
+struct ProjectionOptions {
+  double min_depth_m = 0.5;
+  double max_depth_m = 80.0;
+  // Occlusion test: a projection is dropped when another one within
+  // occlusion_radius_px is nearer by more than occlusion_ratio (it belongs to
+  // a surface behind, seen by the LiDAR past an edge the camera cannot see
+  // past). The z-buffer of one pixel is the radius-0 case.
+  double occlusion_radius_px = 3.0;
+  double occlusion_ratio = 0.1;
+};
+
+// Constant-velocity deskew: a point measured at time t (relative to the frame
+// time) is moved by Exp(t * twist) into the sensor frame at the frame time,
+// where twist = [v; w] is the sensor's velocity in its own frame (right
+// perturbation, DESIGN.md 3). Scans without per-point times are returned as
+// they are.
+LidarScan DeskewScan(const LidarScan& scan, const Vector6d& twist_lidar);
+
+// Per camera, the projections of the scan that survive the tests above,
+// ordered by point index. NaN points are skipped.
+std::vector<std::vector<LidarProjection>> ProjectScan(const LidarScan& scan, const Rig& rig,
+                                                      const ProjectionOptions& options);
+
+}  // namespace pdlvo

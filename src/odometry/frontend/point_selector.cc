@@ -1,0 +1,183 @@
+#include "odometry/frontend/point_selector.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "core/image_sampler.h"
+
+namespace pdlvo {
+namespace {
+
+// The median gradient magnitude of every block (block_size x block_size).
+cv::Mat1f BlockMedians(const ImageF& magnitude, int block_size) {
+  const int bw = (magnitude.cols + block_size - 1) / block_size, bh = (magnitude.rows + block_size - 1) / block_size;
+  cv::Mat1f medians(bh, bw);
+  std::vector<float> values;
+  for (int by = 0; by < bh; ++by) {
+    for (int bx = 0; bx < bw; ++bx) {
+      values.clear();
+      for (int y = by * block_size; y < std::min(magnitude.rows, (by + 1) * block_size); ++y)
+        for (int x = bx * block_size; x < std::min(magnitude.cols, (bx + 1) * block_size); ++x)
+          values.push_back(magnitude(y, x));
+      std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+      medians(by, bx) = values[values.size() / 2];
+    }
+  }
+  return medians;
+}
+
+struct Candidate {
+  Eigen::Vector2d pixel;
+  double depth, gradient;
+};
+
+// Candidates of one camera that pass the gradient, saturation and depth
+// consistency tests.
+std::vector<Candidate> FindCandidates(const ImageF& image, const std::vector<LidarProjection>& projections,
+                                      const SelectionOptions& options) {
+  std::vector<Candidate> out;
+  if (image.empty() || projections.empty()) return out;
+  ImageF gx, gy;
+  ComputeGradients(image, &gx, &gy);
+  ImageF magnitude(image.rows, image.cols);
+  for (int y = 0; y < image.rows; ++y)
+    for (int x = 0; x < image.cols; ++x) magnitude(y, x) = std::hypot(gx(y, x), gy(y, x));
+  const cv::Mat1f medians = BlockMedians(magnitude, options.block_size);
+  const ImageSampler sample_gradient(magnitude);
+
+  // Buckets of projections for the neighbourhood test.
+  const double r = options.neighbour_radius_px;
+  const int cell = std::max(1, static_cast<int>(std::ceil(r)));
+  const int gw = image.cols / cell + 1, gh = image.rows / cell + 1;
+  std::vector<std::vector<int>> buckets(static_cast<std::size_t>(gw) * gh);
+  for (int k = 0; k < static_cast<int>(projections.size()); ++k) {
+    const Eigen::Vector2d& p = projections[k].pixel;
+    buckets[static_cast<int>(p.y() / cell) * gw + static_cast<int>(p.x() / cell)].push_back(k);
+  }
+  const int b = options.border_px;
+  for (int k = 0; k < static_cast<int>(projections.size()); ++k) {
+    const LidarProjection& p = projections[k];
+    const double u = p.pixel.x(), v = p.pixel.y();
+    if (u < b || v < b || u > image.cols - 1 - b || v > image.rows - 1 - b) continue;
+    const double g = sample_gradient(u, v);
+    const double threshold = medians(static_cast<int>(v) / options.block_size, static_cast<int>(u) / options.block_size) +
+                             options.gradient_offset;
+    if (g < threshold) continue;
+    bool saturated = false;
+    for (int dy = -2; dy <= 2 && !saturated; ++dy)
+      for (int dx = -2; dx <= 2 && !saturated; ++dx)
+        saturated = image(static_cast<int>(v) + dy, static_cast<int>(u) + dx) >= options.saturation;
+    if (saturated) continue;
+    double lo = p.depth, hi = p.depth;
+    int neighbours = 0;
+    const int bx = static_cast<int>(u / cell), by = static_cast<int>(v / cell);
+    for (int y = std::max(0, by - 1); y <= std::min(gh - 1, by + 1); ++y) {
+      for (int x = std::max(0, bx - 1); x <= std::min(gw - 1, bx + 1); ++x) {
+        for (int j : buckets[y * gw + x]) {
+          if (j == k || (projections[j].pixel - p.pixel).squaredNorm() > r * r) continue;
+          ++neighbours;
+          lo = std::min(lo, projections[j].depth);
+          hi = std::max(hi, projections[j].depth);
+        }
+      }
+    }
+    if (neighbours < options.min_neighbours || (hi - lo) > options.max_relative_spread * lo) continue;
+    out.push_back({p.pixel, p.depth, g});
+  }
+  return out;
+}
+
+// Keeps at most `quota` candidates, the strongest of each cell of a grid
+// whose cell size is the smallest that leaves no more than `quota` cells.
+std::vector<Candidate> Spread(std::vector<Candidate> candidates, int quota, int width, int height) {
+  if (quota <= 0) return {};
+  if (static_cast<int>(candidates.size()) <= quota) return candidates;
+  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
+    if (a.gradient != b.gradient) return a.gradient > b.gradient;
+    return a.pixel.x() != b.pixel.x() ? a.pixel.x() < b.pixel.x() : a.pixel.y() < b.pixel.y();
+  });
+  auto pick = [&](int cell) {
+    const int gw = width / cell + 1, gh = height / cell + 1;
+    std::vector<char> taken(static_cast<std::size_t>(gw) * gh, 0);
+    std::vector<Candidate> kept;
+    for (const Candidate& c : candidates) {  // strongest first
+      char& t = taken[static_cast<int>(c.pixel.y() / cell) * gw + static_cast<int>(c.pixel.x() / cell)];
+      if (!t) {
+        t = 1;
+        kept.push_back(c);
+      }
+    }
+    return kept;
+  };
+  int lo = 1, hi = std::max(width, height);
+  while (lo < hi) {  // smallest cell size with at most `quota` points
+    const int mid = (lo + hi) / 2;
+    if (static_cast<int>(pick(mid).size()) <= quota) {
+      hi = mid;
+    } else {
+      lo = mid + 1;
+    }
+  }
+  std::vector<Candidate> kept = pick(lo);
+  if (lo > 1 && static_cast<int>(kept.size()) < quota) {
+    // One size smaller overshoots: take it and keep the strongest `quota`.
+    kept = pick(lo - 1);
+    kept.resize(quota);
+  }
+  return kept;
+}
+
+}  // namespace
+
+std::vector<int> ShareBudget(const std::vector<int>& candidates, int total) {
+  const int n = static_cast<int>(candidates.size());
+  std::vector<int> quota(n, 0);
+  std::vector<int> open(n);
+  std::iota(open.begin(), open.end(), 0);
+  int left = total;
+  while (left > 0 && !open.empty()) {
+    const int share = std::max(1, left / static_cast<int>(open.size()));
+    std::vector<int> still_open;
+    int given = 0;
+    for (int c : open) {
+      const int take = std::min(share, candidates[c] - quota[c]);
+      quota[c] += take;
+      given += take;
+      if (quota[c] < candidates[c]) still_open.push_back(c);
+    }
+    left -= given;
+    open = still_open;
+    if (given == 0) break;
+  }
+  return quota;
+}
+
+std::vector<DepthPoint> SelectPoints(const std::vector<ImageF>& images, const Rig& rig,
+                                     const std::vector<std::vector<LidarProjection>>& projections,
+                                     const SelectionOptions& options, SelectionStats* stats) {
+  const int n = rig.num_cameras();
+  std::vector<std::vector<Candidate>> candidates(n);
+  std::vector<int> counts(n);
+  for (int c = 0; c < n; ++c) {
+    candidates[c] = FindCandidates(c < static_cast<int>(images.size()) ? images[c] : ImageF(),
+                                   projections[c], options);
+    counts[c] = static_cast<int>(candidates[c].size());
+  }
+  const std::vector<int> quota = ShareBudget(counts, options.target_total);
+  std::vector<DepthPoint> points;
+  if (stats != nullptr) {
+    stats->candidates = counts;
+    stats->selected.assign(n, 0);
+  }
+  for (int c = 0; c < n; ++c) {
+    const PinholeCamera& K = rig.cameras[c].intrinsics;
+    for (const Candidate& k : Spread(candidates[c], quota[c], K.width, K.height)) {
+      points.push_back(DepthPoint{c, k.pixel, k.depth, k.gradient, DepthSource::kLidarPoint});
+      if (stats != nullptr) ++stats->selected[c];
+    }
+  }
+  return points;
+}
+
+}  // namespace pdlvo

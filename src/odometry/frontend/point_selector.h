@@ -1,0 +1,49 @@
+#pragma once
+// DSO-style selection of the keyframe points that get LiDAR depth.
+//
+// Candidates are LiDAR projections (sub-pixel, with the LiDAR's own depth, so
+// no depth is interpolated) where the image gradient exceeds an adaptive
+// threshold (the median gradient of the surrounding block plus a constant, as
+// DSO does), whose LiDAR neighbours agree on the depth (no depth
+// discontinuity), and whose pattern is not saturated. A budget for the whole
+// rig is shared among the cameras by their number of candidates (a blinded or
+// textureless camera gives its share to the others), and within a camera the
+// points are spread over the image by keeping the strongest candidate per
+// grid cell, with the cell size chosen to meet the camera's quota.
+#include <vector>
+
+#include "core/depth_point.h"
+#include "core/image.h"
+#include "core/rig.h"
+#include "odometry/frontend/lidar_projection.h"
+
+namespace pdlvo {
+
+struct SelectionOptions {
+  int target_total = 2000;            // points per keyframe, whole rig
+  double gradient_offset = 7.0;       // threshold = block median + offset (intensity / pixel)
+  int block_size = 32;                // pixels, for the median
+  double neighbour_radius_px = 4.0;   // LiDAR neighbours that must agree on the depth
+  int min_neighbours = 2;
+  double max_relative_spread = 0.05;  // (max - min) / min depth of the neighbourhood
+  int border_px = 4;                  // keep the pattern inside the image
+  double saturation = 250.0;          // pattern pixels at or above this are unusable
+};
+
+struct SelectionStats {
+  std::vector<int> candidates;  // per camera
+  std::vector<int> selected;    // per camera
+};
+
+// `images` are the level-0 images of the rig's cameras (an empty image: the
+// camera gives no points); `projections` from ProjectScan.
+std::vector<DepthPoint> SelectPoints(const std::vector<ImageF>& images, const Rig& rig,
+                                     const std::vector<std::vector<LidarProjection>>& projections,
+                                     const SelectionOptions& options, SelectionStats* stats = nullptr);
+
+// How the rig budget is shared: quotas per camera given their candidate
+// counts (water filling: no camera gets more than it has; the rest is shared
+// equally among the others).
+std::vector<int> ShareBudget(const std::vector<int>& candidates, int total);
+
+}  // namespace pdlvo

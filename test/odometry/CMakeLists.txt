@@ -1,0 +1,1 @@
+pdlvo_add_gtest(test_frontend SOURCES test_frontend.cc LIBS pdlvo_odometry pdlvo_synthetic)

@@ -1,0 +1,194 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numeric>
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+
+#include "core/sequence.h"
+#include "odometry/frontend/depth_evaluation.h"
+#include "odometry/frontend/lidar_projection.h"
+#include "odometry/frontend/point_selector.h"
+#include "synthetic/synthesizer.h"
+#include "testing/temp_dir.h"
+
+namespace pdlvo {
+namespace {
+
+const std::string kScenarios = PDLVO_DATA_DIR "/scenarios";
+
+struct Rendered {
+  std::unique_ptr<testing::TempDir> dir;
+  std::unique_ptr<SequenceReader> reader;
+};
+
+Rendered Render(const synthetic::Scenario& scenario, int frames, double scale) {
+  Rendered r;
+  r.dir = std::make_unique<testing::TempDir>();
+  synthetic::SynthesisOptions options;
+  options.frames = frames;
+  options.scale = scale;
+  options.write_depth = true;
+  synthetic::SynthesizeSequence(scenario, r.dir->File("seq"), options);
+  r.reader = std::make_unique<SequenceReader>(r.dir->File("seq"));
+  return r;
+}
+
+cv::Mat Depth(const Rendered& r, int camera, int frame) {
+  char name[32];
+  std::snprintf(name, sizeof name, "/%06d.png", frame);
+  return cv::imread(r.dir->File("seq/depth/cam" + std::to_string(camera)) + name, cv::IMREAD_UNCHANGED);
+}
+
+// Pooled relative depth errors of the selected points of a frame.
+void Errors(const Rendered& r, int frame, const LidarScan& scan, double* median, double* outliers, int* count) {
+  const Frame f = r.reader->ReadFrame(frame);
+  const auto points = SelectPoints(f.images, r.reader->rig(), ProjectScan(scan, r.reader->rig(), {}), {});
+  std::vector<double> errors;
+  for (const DepthPoint& p : points) {
+    const double gt = GroundTruthDepthAt(Depth(r, p.camera, frame), p.pixel);
+    if (gt > 0.0) errors.push_back(std::abs(p.depth - gt) / gt);
+  }
+  ASSERT_FALSE(errors.empty());
+  std::sort(errors.begin(), errors.end());
+  *median = errors[errors.size() / 2];
+  *outliers = std::count_if(errors.begin(), errors.end(), [](double e) { return e > 0.05; }) /
+              static_cast<double>(errors.size());
+  *count = static_cast<int>(errors.size());
+}
+
+TEST(Frontend, SelectedDepthsAreAccurateOnCampusAndIndoor) {
+  for (const std::string name : {"campus_day", "indoor"}) {
+    const Rendered r = Render(synthetic::ReadScenarioYaml(kScenarios + "/" + name + ".yaml"), 3, 0.5);
+    for (int frame : {1, 2}) {
+      double median, outliers;
+      int count;
+      Errors(r, frame, r.reader->ReadFrame(frame).scan, &median, &outliers, &count);
+      EXPECT_GT(count, 1000) << name;
+      EXPECT_LT(median, 0.01) << name << " frame " << frame;
+      EXPECT_LT(outliers, 0.02) << name << " frame " << frame;
+    }
+  }
+}
+
+TEST(Frontend, DeskewLowersTheDepthErrorAtCarSpeed) {
+  const synthetic::Scenario scenario = synthetic::ReadScenarioYaml(kScenarios + "/car_speed.yaml");
+  ASSERT_TRUE(scenario.lidar_sweep.motion_distortion);
+  const Rendered r = Render(scenario, 40, 0.25);  // reach full speed
+  const int frame = 38;
+  const Frame f = r.reader->ReadFrame(frame);
+  ASSERT_TRUE(f.scan.has_time());
+  const auto& gt = *r.reader->ground_truth();
+  const Eigen::Isometry3d T_bl = r.reader->rig().T_body_lidar;
+  const Vector6d twist =
+      SE3Log((gt[frame - 1].T_w_b * T_bl).inverse() * (gt[frame + 1].T_w_b * T_bl)) / (gt[frame + 1].t - gt[frame - 1].t);
+  double raw_median, raw_outliers, fixed_median, fixed_outliers;
+  int n1, n2;
+  Errors(r, frame, f.scan, &raw_median, &raw_outliers, &n1);
+  Errors(r, frame, DeskewScan(f.scan, twist), &fixed_median, &fixed_outliers, &n2);
+  std::printf("car_speed frame %d: raw median %.4f outliers %.4f; deskewed median %.4f outliers %.4f\n", frame,
+              raw_median, raw_outliers, fixed_median, fixed_outliers);
+  EXPECT_LT(fixed_median, 0.7 * raw_median);
+  EXPECT_LT(fixed_outliers, raw_outliers);
+}
+
+TEST(Frontend, BudgetIsSharedFairlyAndABlindedCameraGetsNone) {
+  synthetic::Scenario scenario = synthetic::ReadScenarioYaml(kScenarios + "/front_overexposed.yaml");
+  scenario.effects[0].first_frame = 1;
+  scenario.effects[0].last_frame = 1;
+  const Rendered r = Render(scenario, 2, 0.5);
+  const int blind = scenario.effects[0].camera;
+  for (int frame : {0, 1}) {
+    const Frame f = r.reader->ReadFrame(frame);
+    SelectionStats stats;
+    SelectionOptions options;
+    SelectPoints(f.images, r.reader->rig(), ProjectScan(f.scan, r.reader->rig(), {}), options, &stats);
+    const double fair = options.target_total / 5.0;
+    for (int c = 0; c < 5; ++c) {
+      if (frame == 1 && c == blind) {
+        EXPECT_LT(stats.selected[c], 0.05 * fair) << "blinded camera";
+      } else {
+        // A camera with candidates gets at least half its fair share, or all it has.
+        EXPECT_GE(stats.selected[c], std::min<double>(stats.candidates[c], 0.5 * fair))
+            << "frame " << frame << " camera " << c;
+      }
+    }
+    // The shares of cameras with few candidates go to the others.
+    const int total = std::accumulate(stats.selected.begin(), stats.selected.end(), 0);
+    const int available = std::accumulate(stats.candidates.begin(), stats.candidates.end(), 0);
+    EXPECT_GE(total, std::min(available, options.target_total) - 5);
+  }
+}
+
+TEST(Frontend, ShareBudgetWaterFills) {
+  EXPECT_EQ(ShareBudget({1000, 1000, 1000, 1000, 1000}, 2000), (std::vector<int>{400, 400, 400, 400, 400}));
+  EXPECT_EQ(ShareBudget({0, 1000, 1000, 50, 1000}, 2000), (std::vector<int>{0, 650, 650, 50, 650}));
+  EXPECT_EQ(ShareBudget({10, 20}, 2000), (std::vector<int>{10, 20}));
+}
+
+Rig OneCameraRig() {
+  Rig rig;
+  RigCamera cam;
+  cam.name = "front";
+  cam.intrinsics = PinholeCamera{200, 100, 100.0, 100.0, 99.5, 49.5};
+  // Camera looks along LiDAR/body +x; camera x = -body y, camera y = -body z.
+  Eigen::Matrix3d R_cam_body;
+  R_cam_body << 0, -1, 0, 0, 0, -1, 1, 0, 0;
+  cam.T_cam_body = MakeIsometry(R_cam_body, Eigen::Vector3d::Zero());
+  rig.cameras.push_back(cam);
+  return rig;
+}
+
+TEST(Frontend, NearSurfaceWinsBehindAPole) {
+  // A wall at x = 10 m and a pole (0.2 m wide) at x = 3 m in front of it.
+  LidarScan scan;
+  auto add = [&](double x, double y, double z) {
+    pcl::PointXYZI p;
+    p.x = static_cast<float>(x);
+    p.y = static_cast<float>(y);
+    p.z = static_cast<float>(z);
+    p.intensity = 0.5f;
+    scan.points.push_back(p);
+  };
+  for (double y = -4; y <= 4; y += 0.05)
+    for (double z = -1; z <= 1; z += 0.1) add(10.0, y, z);
+  for (double y = -0.1; y <= 0.1; y += 0.02)
+    for (double z = -1; z <= 1; z += 0.1) add(3.0, y, z);
+  const Rig rig = OneCameraRig();
+  const auto projections = ProjectScan(scan, rig, {});
+  int pole = 0;
+  for (const LidarProjection& p : projections[0]) {
+    const double u = p.pixel.x();
+    // The pole covers |u - cx| <= 100 * 0.1 / 3 = 3.3 px; the wall behind it must not survive there.
+    if (std::abs(u - 99.5) < 3.3) {
+      EXPECT_LT(p.depth, 5.0) << "a wall point behind the pole at u = " << u;
+    }
+    if (p.depth < 5.0) ++pole;
+  }
+  EXPECT_GT(pole, 150);
+}
+
+TEST(Frontend, EmptyAndNanScansAreHandled) {
+  const Rig rig = OneCameraRig();
+  LidarScan empty;
+  const auto none = ProjectScan(empty, rig, {});
+  ASSERT_EQ(none.size(), 1u);
+  EXPECT_TRUE(none[0].empty());
+  LidarScan nan_scan;
+  pcl::PointXYZI p;
+  p.x = p.y = p.z = std::numeric_limits<float>::quiet_NaN();
+  nan_scan.points.push_back(p);
+  p.x = -5;  // behind the camera
+  p.y = p.z = 0;
+  nan_scan.points.push_back(p);
+  EXPECT_TRUE(ProjectScan(nan_scan, rig, {})[0].empty());
+  SelectionStats stats;
+  const std::vector<ImageF> images = {ImageF(100, 200, 100.0f)};
+  EXPECT_TRUE(SelectPoints(images, rig, none, {}, &stats).empty());
+  EXPECT_EQ(stats.candidates[0], 0);
+  // A missing image (empty) gives no points either.
+  EXPECT_TRUE(SelectPoints({ImageF()}, rig, none, {}, &stats).empty());
+}
+
+}  // namespace
+}  // namespace pdlvo

@@ -1,0 +1,130 @@
+// LiDAR-to-pixel data association and point selection on one frame.
+#include <gflags/gflags.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "core/errors.h"
+#include "core/json_writer.h"
+#include "core/sequence.h"
+#include "odometry/frontend/depth_evaluation.h"
+#include "odometry/frontend/lidar_projection.h"
+#include "odometry/frontend/point_selector.h"
+#include "tool_common.h"
+
+DEFINE_string(sequence, "", "pdlvo sequence folder. Required.");
+DEFINE_int32(frame, 0, "Frame number (0-based row of frames.csv).");
+DEFINE_string(rig, "", "Use this rig.yaml instead of the sequence's.");
+DEFINE_string(deskew, "none", "'none', or 'groundtruth': deskew the scan with the velocity of groundtruth.tum.");
+DEFINE_int32(points, 2000, "Points to select for the whole rig.");
+DEFINE_string(json, "", "Write the results as JSON to this file.");
+DEFINE_string(overlay, "", "Write a PNG of all camera images with the selected points coloured by depth.");
+
+namespace {
+
+// The LiDAR's velocity in its own frame from the ground truth around frame i
+// (central difference), for deskewing.
+pdlvo::Vector6d GroundTruthTwist(const pdlvo::SequenceReader& reader, int i) {
+  if (!reader.ground_truth() || reader.ground_truth()->size() < 2)
+    throw pdlvo::InputError(reader.dir() + ": --deskew=groundtruth needs groundtruth.tum");
+  const auto& gt = *reader.ground_truth();
+  const int n = static_cast<int>(gt.size());
+  const int a = std::max(0, std::min(i, n - 1) - 1), b = std::min(n - 1, std::max(i, 0) + 1);
+  const Eigen::Isometry3d T_body_lidar = reader.rig().T_body_lidar;
+  const Eigen::Isometry3d T_la_lb = (gt[a].T_w_b * T_body_lidar).inverse() * (gt[b].T_w_b * T_body_lidar);
+  return pdlvo::SE3Log(T_la_lb) / (gt[b].t - gt[a].t);
+}
+
+cv::Mat Overlay(const pdlvo::Frame& frame, const std::vector<pdlvo::DepthPoint>& points) {
+  std::vector<cv::Mat> tiles;
+  for (std::size_t c = 0; c < frame.images.size(); ++c) {
+    cv::Mat gray = pdlvo::ToGray8(frame.images[c]), bgr;
+    cv::cvtColor(gray, bgr, cv::COLOR_GRAY2BGR);
+    for (const pdlvo::DepthPoint& p : points) {
+      if (p.camera != static_cast<int>(c)) continue;
+      // Near = red, far = blue, on a log scale from 1 m to 50 m.
+      const double f = std::clamp(std::log(p.depth) / std::log(50.0), 0.0, 1.0);
+      cv::Mat1b level(1, 1, static_cast<uint8_t>(255 * (1.0 - f)));
+      cv::Mat colour;
+      cv::applyColorMap(level, colour, cv::COLORMAP_JET);
+      cv::circle(bgr, cv::Point2d(p.pixel.x(), p.pixel.y()), 2, colour.at<cv::Vec3b>(0, 0), cv::FILLED);
+    }
+    tiles.push_back(bgr);
+  }
+  cv::Mat out;
+  cv::hconcat(tiles, out);
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  pdlvo::tools::ParseFlags(&argc, &argv,
+                           "pdlvo_associate --sequence=DIR --frame=I [--rig=FILE] [--json=FILE] [--overlay=FILE.png]\n"
+                           "Projects the frame's LiDAR scan into every camera, selects the keyframe points and\n"
+                           "prints per camera: LiDAR points in view, selected points and, when the sequence has\n"
+                           "ground-truth depth (pdlvo_synth --write_depth), the depth error of the selected points.",
+                           __FILE__);
+  return pdlvo::tools::RunTool("pdlvo_associate", [] {
+    if (FLAGS_sequence.empty()) throw pdlvo::InputError("--sequence is required (see --help)");
+    if (FLAGS_deskew != "none" && FLAGS_deskew != "groundtruth")
+      throw pdlvo::InputError("--deskew must be 'none' or 'groundtruth', not '" + FLAGS_deskew + "'");
+    if (FLAGS_points < 1) throw pdlvo::InputError("--points must be positive");
+    const pdlvo::SequenceReader reader(FLAGS_sequence);
+    const pdlvo::Rig rig = FLAGS_rig.empty() ? reader.rig() : pdlvo::ReadRigYaml(FLAGS_rig);
+    if (rig.num_cameras() != reader.rig().num_cameras())
+      throw pdlvo::InputError(FLAGS_rig + ": has " + std::to_string(rig.num_cameras()) + " cameras, the sequence " +
+                              std::to_string(reader.rig().num_cameras()));
+    const pdlvo::Frame frame = reader.ReadFrame(FLAGS_frame);
+    pdlvo::LidarScan scan = frame.scan;
+    if (FLAGS_deskew == "groundtruth") scan = pdlvo::DeskewScan(scan, GroundTruthTwist(reader, FLAGS_frame));
+    if (scan.size() == 0) std::cerr << "pdlvo_associate: warning: the scan is empty\n";
+    const auto projections = pdlvo::ProjectScan(scan, rig, pdlvo::ProjectionOptions());
+    pdlvo::SelectionOptions selection;
+    selection.target_total = FLAGS_points;
+    pdlvo::SelectionStats stats;
+    const auto points = pdlvo::SelectPoints(frame.images, rig, projections, selection, &stats);
+
+    std::printf("%-8s %12s %10s %10s %12s %12s\n", "camera", "lidar_in_view", "candidates", "selected", "median_rel",
+                "outliers>5%");
+    std::vector<pdlvo::JsonObjectWriter> cameras;
+    int total = 0;
+    for (int c = 0; c < rig.num_cameras(); ++c) {
+      char name[32];
+      std::snprintf(name, sizeof name, "cam%d/%06d.png", c, reader.stamps()[FLAGS_frame].index);
+      const std::string depth_file = (std::filesystem::path(FLAGS_sequence) / "depth" / name).string();
+      pdlvo::JsonObjectWriter json;
+      json.AddInteger("index", c);
+      json.AddInteger("lidar_in_view", static_cast<int64_t>(projections[c].size()));
+      json.AddInteger("candidates", stats.candidates[c]);
+      json.AddInteger("selected", stats.selected[c]);
+      total += stats.selected[c];
+      if (std::filesystem::exists(depth_file)) {
+        const cv::Mat depth = cv::imread(depth_file, cv::IMREAD_UNCHANGED);
+        if (depth.type() != CV_16UC1) throw pdlvo::FileError(depth_file, "expected a 16-bit depth image");
+        const pdlvo::DepthErrorStats e = pdlvo::EvaluateDepth(points, c, depth);
+        json.AddNumber("median_rel_err", e.median_rel_err);
+        json.AddNumber("outlier_frac", e.outlier_frac);
+        std::printf("%-8d %12zu %10d %10d %12.5f %12.4f\n", c, projections[c].size(), stats.candidates[c],
+                    stats.selected[c], e.median_rel_err, e.outlier_frac);
+      } else {
+        std::printf("%-8d %12zu %10d %10d %12s %12s\n", c, projections[c].size(), stats.candidates[c],
+                    stats.selected[c], "-", "-");
+      }
+      cameras.push_back(json);
+    }
+    std::printf("selected in total: %d\n", total);
+    if (!FLAGS_json.empty()) {
+      pdlvo::JsonObjectWriter json;
+      json.AddObjectArray("cameras", cameras);
+      json.AddInteger("selected_total", total);
+      json.WriteFile(FLAGS_json);
+    }
+    if (!FLAGS_overlay.empty() && !cv::imwrite(FLAGS_overlay, Overlay(frame, points)))
+      throw pdlvo::FileError(FLAGS_overlay, "cannot write overlay image");
+    return 0;
+  });
+}
