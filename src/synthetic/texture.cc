@@ -12,11 +12,12 @@
 // Band-limiting, used everywhere:
 // - noise octaves of lattice period P get the weight Fade(P): 1 above four
 //   footprints, 0 below two, smooth in between (finer octaves are skipped);
-// - shapes (lines, rectangles, discs, thresholded noise) are box-filtered over
-//   one footprint analytically, which turns a sharp edge into a ramp one
-//   footprint wide and a thin line into a fainter, wider one of the same
-//   integral; a periodic shape of period P is further faded towards its area
-//   mean with Fade(P), and per-cell shades of cell size P with Fade(P).
+// - shapes (lines, rectangles, discs, thresholded noise) are filtered
+//   analytically with a tent of half-width one footprint, which turns a sharp
+//   edge into a smooth ramp about one footprint wide and a thin line into a
+//   fainter, wider one of the same integral; a periodic shape of period P is
+//   further faded towards its area mean with Fade(P), and per-cell shades of
+//   cell size P with Fade(P).
 namespace pdlvo::synthetic {
 namespace {
 
@@ -42,9 +43,10 @@ inline uint32_t Mix(uint32_t h) {
   return h;
 }
 
-inline uint32_t Hash(int32_t x, int32_t y, uint32_t seed) {
-  return Mix(static_cast<uint32_t>(x) * 0x9e3779b1u + Mix(static_cast<uint32_t>(y) * 0x85ebca77u + seed));
-}
+// Hash of a lattice row (y, seed), then of a column within a hashed row.
+inline uint32_t RowHash(int32_t y, uint32_t seed) { return Mix(static_cast<uint32_t>(y) * 0x85ebca77u + seed); }
+inline uint32_t ColHash(int32_t x, uint32_t row) { return Mix(static_cast<uint32_t>(x) * 0x9e3779b1u + row); }
+inline uint32_t Hash(int32_t x, int32_t y, uint32_t seed) { return ColHash(x, RowHash(y, seed)); }
 
 // Uniform in [0, 1) and in [-1, 1) from a hash.
 inline double U01(uint32_t h) { return (h >> 8) * (1.0 / 16777216.0); }
@@ -88,8 +90,15 @@ constexpr double kGradY[16] = {0.19509, 0.55557, 0.83147, 0.98079, 0.98079, 0.83
 double Noise(double x, double y, uint32_t seed) {
   const int ix = FloorInt(x), iy = FloorInt(y);
   const double fx = x - ix, fy = y - iy;
-  const uint32_t h00 = Hash(ix, iy, seed) >> 28, h10 = Hash(ix + 1, iy, seed) >> 28;
-  const uint32_t h01 = Hash(ix, iy + 1, seed) >> 28, h11 = Hash(ix + 1, iy + 1, seed) >> 28;
+  // Gradient indices: the top 4 bits of a lighter column mix of the row hash
+  // (one multiply spreads the low bits up into them).
+  const uint32_t r0 = RowHash(iy, seed), r1 = RowHash(iy + 1, seed);
+  auto index = [ix](int dx, uint32_t row) {
+    uint32_t h = static_cast<uint32_t>(ix + dx) * 0x9e3779b1u ^ row;
+    h ^= h >> 15;
+    return (h * 0x2c1b3c6du) >> 28;
+  };
+  const uint32_t h00 = index(0, r0), h10 = index(1, r0), h01 = index(0, r1), h11 = index(1, r1);
   const double n00 = kGradX[h00] * fx + kGradY[h00] * fy;
   const double n10 = kGradX[h10] * (fx - 1.0) + kGradY[h10] * fy;
   const double n01 = kGradX[h01] * fx + kGradY[h01] * (fy - 1.0);
@@ -112,29 +121,41 @@ struct Ctx {
     const double t = period * inv_fp;
     return t >= 4.0 ? 1.0 : (t <= 2.0 ? 0.0 : SmoothStep01(0.5 * (t - 2.0)));
   }
-  // Box-filtered indicator of x > 0.
-  double Step(double x) const { return Clamp01(x * inv_fp + 0.5); }
-  // Box-filtered indicator of a <= x <= b.
-  double Box(double x, double a, double b) const {
-    const double lo = std::max(x - 0.5 * fp, a), hi = std::min(x + 0.5 * fp, b);
-    return hi > lo ? (hi - lo) * inv_fp : 0.0;
+  // Indicator of x > 0 filtered with the tent of half-width one footprint
+  // (the tent's CDF): a smooth ramp about one footprint wide.
+  double Step(double x) const {
+    const double t = x * inv_fp;
+    if (t <= -1.0) return 0.0;
+    if (t >= 1.0) return 1.0;
+    return t < 0.0 ? 0.5 * (t + 1.0) * (t + 1.0) : 1.0 - 0.5 * (1.0 - t) * (1.0 - t);
   }
-  // Box-filtered indicator of lines of width w centred on multiples of the
+  // Tent-filtered indicator of a <= x <= b (a < b); a line thinner than the
+  // footprint becomes fainter and wider with the same integral.
+  double Box(double x, double a, double b) const { return Step(x - a) - Step(x - b); }
+  // Tent-filtered indicator of lines of width w centred on multiples of the
   // period, faded to their area fraction w / period below two footprints.
   double Lines(double x, double period, double w) const {
     const double f = Fade(period);
     const double mean = w / period;
     if (f == 0.0) return mean;
-    // Measure of line inside [0, t] for lines occupying [k P, k P + w].
-    auto measure = [period, w](double t) {
-      const double k = static_cast<double>(FloorInt(t / period));
-      return k * w + std::min(t - k * period, w);
+    // Second integral from 0 to t >= 0 of the indicator of lines occupying
+    // [k P, k P + w]: k whole periods, then the part of period k.
+    const double inv_period = 1.0 / period;
+    auto integral2 = [period, inv_period, w](double t) {
+      const int k = FloorInt(t * inv_period);
+      const double r = t - k * period;
+      const double whole = w * period * 0.5 * k * (k - 1) + k * (w * period - 0.5 * w * w);
+      return whole + k * w * r + (r < w ? 0.5 * r * r : w * (r - 0.5 * w));
     };
-    const double t = x + 0.5 * w;
-    const double box = (measure(t + 0.5 * fp) - measure(t - 0.5 * fp)) * inv_fp;
-    return mean + f * (box - mean);
+    // Tent filter = second difference of the second integral over one
+    // footprint. Shifting t by whole periods only adds a linear term, which the
+    // second difference ignores: keep t in [P, 2P) (and fp <= P / 2 here).
+    double t = x + 0.5 * w;
+    t -= period * (FloorInt(t * inv_period) - 1);
+    const double tent = (integral2(t + fp) - 2.0 * integral2(t) + integral2(t - fp)) * (inv_fp * inv_fp);
+    return mean + f * (tent - mean);
   }
-  // Box-filtered indicator of {n > threshold} for unit-variance noise n of
+  // Filtered indicator of {n > threshold} for unit-variance noise n of
   // lattice period `cell` m, faded to its area fraction `frac` at large
   // footprints. The distance to the level set is estimated from the mean
   // noise gradient.
@@ -144,12 +165,14 @@ struct Ctx {
     const double cov = Step((n - threshold) * (cell / kNoiseGradient));
     return frac + f * (cov - frac);
   }
-  // Fractal sum of `octaves` noise octaves starting at lattice period `cell`
-  // metres (x, y already divided by it, so anisotropy is the caller's choice),
-  // each octave half the period of the previous one, amplitude times `gain`.
-  // Unit variance at full detail; octaves under the footprint fade out.
-  double Fbm(double x, double y, double cell, int octaves, double gain, uint32_t salt) const {
-    double sum = 0.0, norm2 = 0.0, amp = 1.0, period = cell;
+  // Fractal sum of `octaves` noise octaves, the first with lattice periods
+  // (cu, cv) metres along (x, y), each next one half the period, amplitude
+  // times `gain`. Unit variance at full detail; octaves whose smaller period is
+  // under the footprint fade out.
+  double Fbm(double x, double y, double cu, double cv, int octaves, double gain, uint32_t salt) const {
+    double sum = 0.0, norm2 = 0.0, amp = 1.0, period = std::min(cu, cv);
+    x *= 1.0 / cu;
+    y *= 1.0 / cv;
     uint32_t s = Mix(seed ^ salt);
     for (int k = 0; k < octaves; ++k, amp *= gain, period *= 0.5) {
       norm2 += amp * amp;
@@ -168,7 +191,7 @@ struct Ctx {
   // One octave of lattice period `cell` metres, faded like an Fbm octave.
   double Noise1(double x, double y, double cell, uint32_t salt) const {
     const double w = Fade(cell);
-    return w == 0.0 ? 0.0 : w * Noise(x / cell, y / cell, Mix(seed ^ salt));
+    return w == 0.0 ? 0.0 : w * Noise(x * (1.0 / cell), y * (1.0 / cell), Mix(seed ^ salt));
   }
   double Param(uint32_t salt, double lo, double hi) const { return synthetic::Param(seed, salt, lo, hi); }
   uint32_t CellHash(int i, int j, uint32_t salt) const { return Hash(i, j, Mix(seed ^ salt)); }
@@ -181,15 +204,14 @@ constexpr double kAbove0p8 = 0.212, kAbove1p0 = 0.166, kAbove1p2 = 0.115, kAbove
 
 // Dark grain with bright aggregate stones, darker repair patches and cracks.
 double Asphalt(const Ctx& c, double u, double v) {
-  double m = 0.15 * c.Fbm(u / 2.0, v / 2.0, 2.0, 3, 0.6, 6);
-  m += 0.4 * c.Fbm(u / 0.08, v / 0.08, 0.08, 6, 0.85, 1);
+  double m = 0.4 * c.Fbm(u, v, 0.08, 0.08, 6, 0.85, 1);
   m += 1.0 * (c.Mask(c.Noise1(u, v, 0.01, 2), 0.8, kAbove0p8, 0.01) - kAbove0p8);
-  const double patch = c.Mask(c.Fbm(u / 7.0, v / 7.0, 7.0, 3, 0.5, 3), 0.8, kAbove0p8, 7.0);
-  m -= 0.4 * (patch - kAbove0p8);
+  const double large = c.Fbm(u, v, 7.0, 7.0, 2, 0.5, 3);
+  m += 0.1 * large - 0.25 * (c.Mask(large, 0.8, kAbove0p8, 7.0) - kAbove0p8);
   // Cracks: thin dark lines along the zero set of a noise, in cracked zones.
-  const double zone = SmoothStep01(2.0 * c.Fbm(u / 9.0, v / 9.0, 9.0, 2, 0.5, 4) - 0.5);
+  const double zone = SmoothStep01(2.0 * c.Noise1(u, v, 9.0, 4) - 0.5);
   if (zone > 0.0 && c.Fade(1.5) > 0.0) {
-    const double n = c.Fbm(u / 1.5, v / 1.5, 1.5, 3, 0.5, 5);
+    const double n = c.Fbm(u, v, 1.5, 1.5, 2, 0.5, 5);
     const double dist = std::fabs(n) * (1.5 / kNoiseGradient);
     m -= 1.5 * zone * c.Fade(1.5) * c.Box(dist, -0.002, 0.002);
   }
@@ -199,20 +221,21 @@ double Asphalt(const Ctx& c, double u, double v) {
 // Road paint (the caller puts it only where paint is): fine grain, wear
 // streaks along the driving direction, spots worn down to the asphalt.
 double RoadMarking(const Ctx& c, double u, double v) {
-  double paint = 0.25 * c.Fbm(u / 0.2, v / 0.2, 0.2, 6, 0.75, 11);
-  paint += 0.3 * c.Fbm(u / 2.0, v / 0.06, 0.06, 3, 0.6, 12);
-  const double worn = c.Mask(c.Fbm(u / 0.15, v / 0.08, 0.08, 4, 0.7, 13), 1.5, kAbove1p5, 0.08);
-  const double asphalt = -1.0 + 0.3 * c.Fbm(u / 0.03, v / 0.03, 0.03, 4, 0.8, 14);
+  double paint = 0.25 * c.Fbm(u, v, 0.1, 0.1, 5, 0.75, 11);
+  paint += 0.3 * c.Fbm(u, v, 2.0, 0.06, 3, 0.6, 12) + 0.15 * c.Fbm(u, v, 4.0, 0.6, 2, 0.5, 15);
+  const double worn = c.Mask(c.Fbm(u, v, 0.15, 0.08, 4, 0.7, 13), 1.5, kAbove1p5, 0.08);
+  if (worn == 0.0) return paint + 1.0 * kAbove1p5;
+  const double asphalt = -1.0 + 0.3 * c.Fbm(u, v, 0.03, 0.03, 4, 0.8, 14);
   return paint + worn * (asphalt - paint) + 1.0 * kAbove1p5;
 }
 
 // Mottled blades with dark gaps and bright tips, clumps, bare patches.
 double Grass(const Ctx& c, double u, double v) {
-  double m = 0.3 * c.Fbm(u / 0.5, v / 0.5, 0.5, 3, 0.6, 21);
-  m += 0.45 * c.Fbm(u / 0.04, v / 0.04, 0.04, 4, 0.85, 22);
+  double m = 0.3 * c.Fbm(u, v, 0.5, 0.5, 2, 0.6, 21);
+  m += 0.45 * c.Fbm(u, v, 0.04, 0.04, 4, 0.85, 22);
   m -= 0.8 * (c.Mask(c.Noise1(u, v, 0.01, 23), 1.2, kAbove1p2, 0.01) - kAbove1p2);
   m += 0.7 * (c.Mask(c.Noise1(u, v, 0.007, 24), 1.5, kAbove1p5, 0.007) - kAbove1p5);
-  m -= 0.3 * (c.Mask(c.Fbm(u / 3.0, v / 3.0, 3.0, 3, 0.55, 25), 1.2, kAbove1p2, 3.0) - kAbove1p2);
+  m -= 0.3 * (c.Mask(c.Fbm(u, v, 3.0, 3.0, 2, 0.55, 25), 1.2, kAbove1p2, 3.0) - kAbove1p2);
   return m;
 }
 
@@ -241,12 +264,12 @@ double Brick(const Ctx& c, double u, double v) {
   const bool burnt = U01(Mix(h)) < 0.05;
   double shade = 0.25 * Sym(h) - (burnt ? 0.5 : 0.0) + 0.05 * 0.5;
   shade *= c.Fade(course);
-  const double grain = 0.25 * c.Fbm(u / 0.06, v / 0.06, 0.06, 5, 0.75, 38);
-  const double weather = 0.12 * c.Fbm(u / 2.5, v / 4.0, 2.5, 3, 0.5, 39);
+  const double grain = 0.25 * c.Fbm(u, v, 0.06, 0.06, 5, 0.75, 38);
+  const double weather = 0.12 * c.Fbm(u, v, 2.5, 4.0, 2, 0.5, 39);
   // Brick base chosen so that bricks and mortar together have zero mean.
   const double base = -mortar_fraction * mortar_value / (1.0 - mortar_fraction);
   const double brick = base + shade + grain;
-  const double mortar_m = mortar_value + 0.3 * c.Fbm(u / 0.02, v / 0.02, 0.02, 3, 0.7, 40);
+  const double mortar_m = mortar_value + 0.3 * c.Fbm(u, v, 0.02, 0.02, 3, 0.7, 40);
   return brick + mortar * (mortar_m - brick) + weather;
 }
 
@@ -254,9 +277,9 @@ double Brick(const Ctx& c, double u, double v) {
 // joints with per-panel shade and tie holes.
 double Concrete(const Ctx& c, double u, double v) {
   const double pw = c.Param(41, 1.2, 2.4), ph = c.Param(42, 0.9, 1.5);
-  double m = 0.15 * c.Fbm(u / 2.5, v / 2.5, 2.5, 3, 0.55, 43);
-  m += 0.07 * c.Fbm(u / 0.3, v / 1.5, 0.3, 2, 0.5, 44);
-  m += 0.12 * c.Fbm(u / 0.05, v / 0.05, 0.05, 5, 0.8, 45);
+  double m = 0.15 * c.Fbm(u, v, 2.5, 2.5, 2, 0.55, 43);
+  m += 0.07 * c.Fbm(u, v, 0.3, 1.5, 2, 0.5, 44);
+  m += 0.12 * c.Fbm(u, v, 0.05, 0.05, 5, 0.8, 45);
   m -= 1.0 * (c.Mask(c.Noise1(u, v, 0.015, 46), 2.0, kAbove2p0, 0.015) - kAbove2p0);
   const int pi = FloorInt(u / pw), pj = FloorInt(v / ph);
   m += 0.12 * c.Fade(std::min(pw, ph)) * Sym(c.CellHash(pi, pj, 47));
@@ -285,7 +308,7 @@ double WindowFacade(const Ctx& c, double u, double v) {
   const int i = FloorInt((u - u0) / bay), j = FloorInt(v / storey);
   const double x = u - u0 - i * bay - 0.5 * (bay - ww), y = v - j * storey - sill;
   const double fade = c.Fade(std::min(bay, storey));
-  const double wall = 0.2 * c.Fbm(u / 3.0, v / 3.0, 3.0, 3, 0.5, 60) + 0.15 * c.Fbm(u / 0.05, v / 0.05, 0.05, 4, 0.7, 61);
+  const double wall = 0.12 * c.Fbm(u, v, 3.0, 3.0, 2, 0.5, 60) + 0.15 * c.Fbm(u, v, 0.05, 0.05, 4, 0.7, 61);
 
   // Expected value of a window opening (frame + glass) and its area, so that
   // the wall level can balance the mean.
@@ -309,16 +332,16 @@ double WindowFacade(const Ctx& c, double u, double v) {
     const uint32_t h = c.CellHash(i, j, 62);
     const double kind = U01(h), r = U01(Mix(h));
     if (kind < 0.4) {  // dark interior, faint furniture shapes
-      glass = -0.9 + 0.1 * c.Fbm(x / 0.4, y / 0.4, 0.4, 2, 0.5, 63 + h);
+      glass = -0.9 + 0.1 * c.Fbm(x, y, 0.4, 0.4, 2, 0.5, 63 + h);
     } else if (kind < 0.65) {  // reflected sky and the opposite buildings
-      glass = 0.5 + 0.6 * (y / wh - 0.5) + 0.35 * c.Fbm((u + 50.0 * r) / 0.4, v / 3.0, 0.4, 3, 0.6, 64);
+      glass = 0.5 + 0.6 * (y / wh - 0.5) + 0.35 * c.Fbm((u + 50.0 * r), v, 0.4, 3.0, 3, 0.6, 64);
     } else if (kind < 0.9) {  // blinds lowered to a random height, slats
       const double top = wh * (0.2 + 0.8 * r);
       const double blind = c.Step(y - (wh - top));
       const double slats = c.Lines(y, 0.035, 0.005);
       glass = -0.9 + blind * (0.6 - 0.8 * (slats - 0.005 / 0.035) + 0.9);
     } else {  // curtain: vertical folds
-      glass = -0.2 + 0.35 * c.Fbm(x / 0.12, y / 1.5, 0.12, 2, 0.5, 65 + h);
+      glass = -0.2 + 0.35 * c.Fbm(x, y, 0.12, 1.5, 2, 0.5, 65 + h);
     }
   }
   const double opening_m = frame_cov * frame_value + glass_cov * glass;
@@ -329,14 +352,14 @@ double WindowFacade(const Ctx& c, double u, double v) {
 // Door leaves of width W side by side from u = 0: frame, inset panels with
 // shaded bevels, optional glazing, handle and kick plate; wall above.
 double Door(const Ctx& c, double u, double v) {
-  constexpr double kDoorOffset = 0.0;
+  constexpr double kDetailMean = -0.08;  // of the detail over 0..2.5 m, measured
   const double width = c.Param(71, 0.85, 1.0), height = c.Param(72, 2.0, 2.2), frame_w = 0.06;
   const int i = FloorInt(u / width);
   const double x = u - i * width;
   const uint32_t h = c.CellHash(i, 0, 73);
   const double leaf_shade = 0.3 * Sym(h) * c.Fade(width);
   const bool glazed = U01(Mix(h)) < 0.3;
-  const double grain = 0.1 * c.Fbm(u / 0.03, v / 0.6, 0.03, 4, 0.6, 74);
+  const double grain = 0.1 * c.Fbm(u, v, 0.03, 0.6, 4, 0.6, 74);
 
   const double leaf = c.Box(x, frame_w, width - frame_w) * c.Step(height - frame_w - v);
   const double door = c.Step(height - v);
@@ -364,11 +387,10 @@ double Door(const Ctx& c, double u, double v) {
   const double plate = c.Box(x, width - frame_w - 0.1, width - frame_w - 0.07) * c.Box(v, 0.85, 1.1);
   const double kick = c.Box(x, frame_w, width - frame_w) * c.Box(v, 0.0, 0.2);
   const double leaf_m = leaf_shade + grain + panel_m + 1.2 * std::max(handle, plate) + 0.4 * kick;
-  const double wall = 0.1 + 0.15 * c.Fbm(u / 1.5, v / 1.5, 1.5, 3, 0.5, 75);
+  const double wall = 0.15 * c.Fbm(u, v, 1.5, 1.5, 2, 0.5, 75);
   const double m = leaf * leaf_m + frame * -0.7 + (1.0 - door) * wall;
-  // The door's detail fades out as a whole; the offset balances the frame
-  // and panels over 0..2.5 m.
-  return kDoorOffset + wall + c.Fade(width) * (m - wall);
+  // The door's detail fades out as a whole, to its mean.
+  return wall + c.Fade(width) * (m - wall - kDetailMean);
 }
 
 // Signs: rows of glyphs built from 9 strokes (a segment font) in high
@@ -407,21 +429,22 @@ double Sign(const Ctx& c, double u, double v) {
   const double ink_fraction = (0.05 + 0.8 * kStrokeInk) * (gw * th) / (pitch * line);
   const double plate = -ink_fraction * ink / (1.0 - ink_fraction);  // zero mean
   const double fade = c.Fade(std::min(pitch, line));
-  return fade * (plate + cov * (ink - plate)) + 0.1 * c.Fbm(u / 1.0, v / 1.0, 1.0, 3, 0.6, 85);
+  return fade * (plate + cov * (ink - plate)) + 0.1 * c.Fbm(u, v, 1.0, 1.0, 2, 0.6, 85);
 }
 
 // Car side (v = height above the ground): dark sill and tyres, paint with
 // horizontally smeared reflections, chrome belt line, window band with
 // pillars, door seams and handles, wheels.
 double CarBody(const Ctx& c, double u, double v) {
-  constexpr double kCarOffset = 0.1;
+  constexpr double kDetailMean = -0.2;  // of the detail over 0..1.5 m, measured
   const double length = c.Param(91, 4.0, 4.8);
   const double belt = c.Param(92, 0.9, 1.0), roof = belt + c.Param(93, 0.35, 0.45);
   const int i = FloorInt(u / length);
   const double x = u - i * length;
+  // Per-car shade; light from the sky brightens the upper panels.
   const double paint = 0.15 * Sym(c.CellHash(i, 0, 94)) * c.Fade(length) +
-                       0.35 * (v - 0.65) + 0.25 * c.Fbm(u / 0.8, v / 0.08, 0.08, 3, 0.55, 95);
-  const double glass = -0.85 + 0.25 * c.Fbm(u / 0.5, v / 0.1, 0.1, 3, 0.5, 96);
+                       c.Fade(1.5) * 0.35 * (std::min(v, 1.5) - 0.75) + 0.25 * c.Fbm(u, v, 0.8, 0.08, 3, 0.55, 95);
+  const double glass = -0.85 + 0.25 * c.Fbm(u, v, 0.5, 0.1, 2, 0.5, 96);
   // Pillars: A, B, C at fixed fractions of the length.
   const double pillars = std::max({c.Box(x, 0.26 * length, 0.3 * length), c.Box(x, 0.49 * length, 0.53 * length),
                                    c.Box(x, 0.76 * length, 0.8 * length)});
@@ -442,21 +465,22 @@ double CarBody(const Ctx& c, double u, double v) {
   }
   double m = paint;
   m += window * (glass - m);
-  m += chrome * (0.9 - m);
-  m += sill * (-0.6 - m);
+  m += chrome * (0.8 + 0.3 * paint - m);
+  m += sill * (-0.6 + 0.3 * paint - m);
   m += seams * (-0.9 - m) + handles * (0.8 - m);
-  m += c.Step(0.18 - v) * (-0.95 - m);
-  m += tyre * (-0.95 - m);
+  const double rubber = -0.95 + 0.1 * c.Noise1(u, v, 0.05, 98);
+  m += c.Step(0.18 - v) * (rubber - m);
+  m += tyre * (rubber - m);
   m += rim * (0.6 + 0.3 * c.Noise1(x, v, 0.03, 97) - m);
-  m += (1.0 - c.Step(roof - v)) * (0.3 - m);  // roof line and above: paint seen from above
-  // The details (0.4 m window band and smaller) fade out together; the offset
-  // balances the dark window, sill and tyres over 0..1.5 m.
-  return kCarOffset + paint + c.Fade(0.4) * (m - paint);
+  m += (1.0 - c.Step(roof - v)) * (paint + 0.3 - m);  // roof line and above: paint seen from above
+  // The details (0.4 m window band and smaller) fade out together, to their
+  // mean.
+  return paint + c.Fade(0.4) * (m - paint - kDetailMean);
 }
 
 // Tree bark: vertical plates separated by dark furrows, lichen, streaks.
 double Bark(const Ctx& c, double u, double v) {
-  const double n = c.Fbm(u / 0.05, v / 0.5, 0.05, 4, 0.6, 101);
+  const double n = c.Fbm(u, v, 0.05, 0.5, 4, 0.6, 101);
   constexpr double kFurrowFraction = 0.311;  // P(|n| < 0.4)
   double furrow = kFurrowFraction;
   if (c.Fade(0.05) > 0.0) {
@@ -464,9 +488,9 @@ double Bark(const Ctx& c, double u, double v) {
     furrow = kFurrowFraction + c.Fade(0.05) * (c.Step(dist) - kFurrowFraction);
   }
   double m = -1.0 * (furrow - kFurrowFraction);
-  m += 0.3 * c.Fbm(u / 0.15, v / 1.5, 0.15, 3, 0.6, 102) + 0.15 * c.Fbm(u / 1.0, v / 3.0, 1.0, 2, 0.5, 105);
-  m += 0.2 * c.Fbm(u / 0.01, v / 0.03, 0.01, 3, 0.7, 103);
-  m += 0.5 * (c.Mask(c.Fbm(u / 0.3, v / 0.3, 0.3, 3, 0.6, 104), 1.5, kAbove1p5, 0.3) - kAbove1p5);
+  m += 0.3 * c.Fbm(u, v, 0.15, 1.5, 2, 0.6, 102) + 0.15 * c.Noise1(u, v * (1.0 / 3.0), 1.0, 105);
+  m += 0.2 * c.Fbm(u, v, 0.01, 0.03, 3, 0.7, 103);
+  m += 0.5 * (c.Mask(c.Fbm(u, v, 0.3, 0.3, 2, 0.6, 104), 1.5, kAbove1p5, 0.3) - kAbove1p5);
   return m;
 }
 
@@ -474,21 +498,22 @@ double Bark(const Ctx& c, double u, double v) {
 // dark gaps between them, light and shadow over clumps.
 double Foliage(const Ctx& c, double u, double v) {
   constexpr double kLeafFraction = 0.655;  // P(n > -0.4)
-  const double leaves = c.Mask(c.Fbm(u / 0.09, v / 0.09, 0.09, 3, 0.55, 111), -0.4, kLeafFraction, 0.09);
+  const double leaves = c.Mask(c.Fbm(u, v, 0.09, 0.09, 3, 0.55, 111), -0.4, kLeafFraction, 0.09);
   const double gap = -0.9;
   const double leaf_base = -gap * (1.0 - kLeafFraction) / kLeafFraction;
-  double leaf = leaf_base + 0.35 * c.Noise1(u, v, 0.05, 112) + 0.15 * c.Fbm(u / 0.02, v / 0.02, 0.02, 3, 0.7, 113);
+  const double clumps = 0.4 * c.Fbm(u, v, 1.0, 1.0, 2, 0.5, 115);
+  if (leaves == 0.0) return gap + clumps;
+  double leaf = leaf_base + 0.35 * c.Noise1(u, v, 0.05, 112) + 0.15 * c.Fbm(u, v, 0.02, 0.02, 3, 0.7, 113);
   leaf += 0.9 * (c.Mask(c.Noise1(u, v, 0.035, 114), 1.5, kAbove1p5, 0.035) - kAbove1p5);
-  const double clumps = 0.4 * c.Fbm(u / 1.0, v / 1.0, 1.0, 3, 0.5, 115);
   return gap + leaves * (leaf - gap) + clumps;
 }
 
 // Metal poles: faint horizontal banding, vertical brushing, rust spots and
 // the odd sticker.
 double Metal(const Ctx& c, double u, double v) {
-  double m = 0.15 * c.Fbm(u / 5.0, v / 0.4, 0.4, 3, 0.5, 121);
-  m += 0.08 * c.Fbm(u / 0.004, v / 0.3, 0.004, 3, 0.7, 122);
-  m -= 0.35 * (c.Mask(c.Fbm(u / 0.1, v / 0.1, 0.1, 3, 0.6, 123), 2.0, kAbove2p0, 0.1) - kAbove2p0);
+  double m = 0.15 * c.Fbm(u, v, 5.0, 0.4, 2, 0.5, 121);
+  m += 0.08 * c.Fbm(u, v, 0.004, 0.3, 3, 0.7, 122);
+  m -= 0.35 * (c.Mask(c.Fbm(u, v, 0.1, 0.1, 2, 0.6, 123), 2.0, kAbove2p0, 0.1) - kAbove2p0);
   // Stickers: one chance per 0.6 m x 1.5 m cell.
   const double cw = 0.6, ch = 1.5;
   const int i = FloorInt(u / cw), j = FloorInt(v / ch);
@@ -506,18 +531,18 @@ double Metal(const Ctx& c, double u, double v) {
 // Deliberately almost featureless: very faint low-frequency variation and a
 // faint paint stipple (contrast ~0.01).
 double Blank(const Ctx& c, double u, double v) {
-  return 0.02 * c.Fbm(u / 3.0, v / 3.0, 3.0, 2, 0.5, 131) + 0.006 * c.Fbm(u / 0.004, v / 0.004, 0.004, 2, 0.7, 132);
+  return 0.02 * c.Fbm(u, v, 3.0, 3.0, 2, 0.5, 131) + 0.006 * c.Fbm(u, v, 0.02, 0.02, 3, 0.7, 132);
 }
 
 // Painted indoor wall: roller stipple, a skirting band at 0..0.1 m, and in
 // some cells along the wall a poster (blocks and noise) or a framed picture,
 // or a light switch.
 double IndoorWall(const Ctx& c, double u, double v) {
-  double m = 0.05 * c.Fbm(u / 2.0, v / 2.0, 2.0, 2, 0.5, 141) + 0.04 * c.Fbm(u / 0.004, v / 0.004, 0.004, 2, 0.7, 142);
+  double m = 0.05 * c.Fbm(u, v, 2.0, 2.0, 2, 0.5, 141) + 0.04 * c.Fbm(u, v, 0.02, 0.02, 3, 0.7, 142);
   const double skirt_value = c.Param(143, 0.0, 1.0) < 0.5 ? -1.0 : 0.5;
-  const double skirting = c.Step(0.1 - v);
+  const double skirting = c.Fade(0.2) * c.Step(0.1 - v);
   const double shadow = c.Box(v, 0.1, 0.104);
-  m += skirting * (skirt_value + 0.1 * c.Fbm(u / 0.02, v / 0.5, 0.02, 3, 0.6, 144) - m) - 0.6 * shadow;
+  m += skirting * (skirt_value + 0.1 * c.Fbm(u, v, 0.02, 0.5, 3, 0.6, 144) - m) - 0.6 * shadow;
 
   const double cell = c.Param(145, 1.5, 3.0);
   const int i = FloorInt(u / cell);
@@ -529,7 +554,7 @@ double IndoorWall(const Ctx& c, double u, double v) {
     const double x0 = i * cell + 0.1 + 0.2 * U01(Mix(h));
     const double plate = c.Box(u, x0, x0 + 0.08) * c.Box(v, 1.05, 1.13);
     const double rocker = c.Box(u, x0 + 0.025, x0 + 0.055) * c.Box(v, 1.07, 1.11);
-    return m + fade * (0.4 * plate - 0.6 * rocker);
+    return m + fade * c.Fade(0.08) * (0.4 * plate - 0.6 * rocker);
   }
   const double w = 0.3 + 0.7 * U01(Mix(h)), ht = 0.4 + 0.6 * U01(Mix(h + 1));
   const double x0 = i * cell + (cell - w) * U01(Mix(h + 2)), y0 = 1.5 - 0.5 * ht + 0.3 * Sym(Mix(h + 3));
@@ -540,14 +565,15 @@ double IndoorWall(const Ctx& c, double u, double v) {
   if (kind < 0.3) {  // poster: a few flat colour blocks plus painted detail
     const int bx = FloorInt(x / (0.25 * w)), by = FloorInt(y / (0.2 * ht));
     content = 1.1 * Sym(c.CellHash(bx + 16 * i, by, 147)) * c.Fade(0.2 * std::min(w, ht)) +
-              0.5 * c.Fbm(x / 0.15, y / 0.15, 0.15, 4, 0.6, 148 + h);
+              0.5 * c.Fbm(x, y, 0.15, 0.15, 4, 0.6, 148 + h);
   } else {  // framed picture: dark frame, white mat, image
     const double inner = c.Box(x, 0.03, w - 0.03) * c.Box(y, 0.03, ht - 0.03);
     const double image = c.Box(x, 0.08, w - 0.08) * c.Box(y, 0.08, ht - 0.08);
-    const double picture = 0.8 * c.Fbm(x / 0.3, y / 0.3, 0.3, 4, 0.6, 149 + h) - 0.3;
+    const double picture = 0.8 * c.Fbm(x, y, 0.3, 0.3, 4, 0.6, 149 + h) - 0.3;
     content = -1.2 + inner * (0.9 + 1.2) + image * (picture - 0.9);
   }
-  return m + fade * item * (content - m);
+  // Items fade out with their own size too.
+  return m + fade * c.Fade(std::min(w, ht)) * item * (content - m);
 }
 
 // Floor tiles: grout grid (optionally staggered rows), per-tile shade and an
@@ -571,10 +597,10 @@ double FloorTile(const Ctx& c, double u, double v) {
   // The pattern's noise seed comes from the tile, so neighbours differ.
   if (fade > 0.0) {
     const Ctx tc{c.fp, c.inv_fp, c.seed ^ h};
-    tile += fade * 0.2 * tc.Fbm(u / 0.15, v / 0.15, 0.15, 5, 0.65, 156);
+    tile += fade * 0.2 * tc.Fbm(u, v, 0.15, 0.15, 5, 0.65, 156);
     tile += fade * 0.5 * (tc.Mask(tc.Noise1(u, v, 0.006, 157), 1.5, kAbove1p5, 0.006) - kAbove1p5);
   }
-  const double dirt = 0.15 * c.Fbm(u / 1.5, v / 1.5, 1.5, 3, 0.5, 158);
+  const double dirt = 0.15 * c.Fbm(u, v, 1.5, 1.5, 2, 0.5, 158);
   return tile + grout * (grout_value - tile) + dirt;
 }
 
@@ -597,9 +623,9 @@ double Ceiling(const Ctx& c, double u, double v) {
     const double louvres = 1.0 - (1.0 - c.Lines(u, 0.1, 0.008)) * (1.0 - c.Lines(v, 0.1, 0.008));
     panel += fade * (1.0 - 1.2 * louvres);
   } else {
-    panel += 0.12 * c.Fbm(u / 0.05, v / 0.05, 0.05, 4, 0.7, 163);
+    panel += 0.12 * c.Fbm(u, v, 0.05, 0.05, 4, 0.7, 163);
     panel -= 0.7 * (c.Mask(c.Noise1(u, v, 0.004, 164), 1.5, kAbove1p5, 0.004) - kAbove1p5);
-    const double fissure = std::fabs(c.Fbm(u / 0.02, v / 0.05, 0.02, 2, 0.5, 165));
+    const double fissure = std::fabs(c.Fbm(u, v, 0.02, 0.05, 2, 0.5, 165));
     panel -= 0.5 * c.Fade(0.02) * (c.Step((0.15 - fissure) * (0.02 / kNoiseGradient)) - 0.12);
   }
   const double bar_fraction = 1.0 - (1.0 - bar / pu) * (1.0 - bar / pv);
