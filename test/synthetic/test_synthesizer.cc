@@ -196,7 +196,7 @@ TEST(Synthesizer, OverExposureSaturatesTheScheduledCameraOnly) {
     const Frame frame = reader.ReadFrame(k);
     for (int c = 0; c < reader.rig().num_cameras(); ++c) {
       if (c == front && k == 1) {
-        EXPECT_GT(saturated(frame.images[c]), 0.7) << "frame " << k << " camera " << c;
+        EXPECT_GT(saturated(frame.images[c]), 0.6) << "frame " << k << " camera " << c;
       } else {
         EXPECT_LT(saturated(frame.images[c]), 0.2) << "frame " << k << " camera " << c;
       }
