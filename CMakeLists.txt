@@ -42,6 +42,7 @@ set(PDLVO_DATA_DIR "${CMAKE_SOURCE_DIR}/data")
 add_subdirectory(src/core)
 add_subdirectory(src/synthetic)
 add_subdirectory(factors)
+add_subdirectory(problems)
 add_subdirectory(src/odometry)
 add_subdirectory(tools)
 

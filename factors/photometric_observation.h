@@ -12,11 +12,14 @@
 //
 // Leaving the image must not lower the cost: when p_cl is behind the camera
 // (z < kMinDepth), or any pattern pixel falls outside the target image or its
-// mask, residual m is OutsideResidual(m) = max(|a h_m + b|, |255 - a h_m - b|)
-// with zero derivative: the largest |I - (a h_m + b)| any target intensity
-// I in [0, 255] can give, so no in-image residual costs more and a point
-// cannot escape its cost by leaving; the problems drop such blocks at the
-// next re-linearisation.
+// mask, residual m is OutsideResidual(m), with zero derivative. By default it
+// is max(|a h_m + b|, |255 - a h_m - b|), the largest |I - (a h_m + b)| any
+// target intensity I in [0, 255] can give, so no in-image residual costs
+// more. A problem may instead freeze the block's residuals at the start of a
+// solve (SetOutsideResiduals): leaving then neither lowers the cost below where
+// the block started nor blocks every step that pushes a point over an image
+// edge with a huge jump. The problems drop such blocks at the next
+// re-linearisation.
 #include <ceres/jet.h>
 #include <glog/logging.h>
 
@@ -66,6 +69,8 @@ struct PhotometricObservation {
 
   std::array<Eigen::Vector2d, N> offsets{};
   double a = 1.0, b = 0.0;  // brightness: target ~ a * host + b
+  std::array<double, N> frozen_outside{};
+  bool has_frozen_outside = false;
 
   // The point in the host body frame, p_bk.
   Eigen::Vector3d HostPointInBody() const {
@@ -74,8 +79,14 @@ struct PhotometricObservation {
 
   // The residual of pattern pixel m when the point is outside (see above).
   double OutsideResidual(int m) const {
+    if (has_frozen_outside) return frozen_outside[m];
     const double predicted = a * host_intensities[m] + b;
     return std::max(std::abs(predicted), std::abs(kMaxIntensity - predicted));
+  }
+
+  void SetOutsideResiduals(const std::array<double, N>& residuals) {
+    frozen_outside = residuals;
+    has_frozen_outside = true;
   }
 
   // True if every pattern pixel around the projection (u, v) lies inside the

@@ -14,6 +14,7 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(factors)
+add_subdirectory(problems)
 add_subdirectory(synthetic)
 add_subdirectory(odometry)
 add_subdirectory(tools)

@@ -46,6 +46,15 @@ ImagePyramid::ImagePyramid(const ImageF& image, int num_levels) {
   for (int k = 1; k < num_levels; ++k) levels_.push_back(Downsample2x2(levels_.back()));
 }
 
+std::vector<ImagePyramid> BuildPyramids(const std::vector<ImageF>& images, const PyramidOptions& options) {
+  std::vector<ImagePyramid> pyramids(images.size());
+  for (std::size_t c = 0; c < images.size(); ++c) {
+    if (images[c].empty()) continue;
+    pyramids[c] = ImagePyramid(images[c], NumPyramidLevels(images[c].cols, images[c].rows, options));
+  }
+  return pyramids;
+}
+
 std::vector<cv::Mat1b> BuildMaskPyramid(const cv::Mat1b& mask, int num_levels) {
   std::vector<cv::Mat1b> levels{mask};
   for (int k = 1; k < num_levels; ++k) levels.push_back(DownsampleMask2x2(levels.back()));

@@ -35,6 +35,10 @@ class ImagePyramid {
   std::vector<ImageF> levels_;
 };
 
+// One pyramid per image (an empty image gives an empty pyramid), each with
+// the level count NumPyramidLevels picks for its size.
+std::vector<ImagePyramid> BuildPyramids(const std::vector<ImageF>& images, const PyramidOptions& options);
+
 std::vector<cv::Mat1b> BuildMaskPyramid(const cv::Mat1b& mask, int num_levels);
 
 }  // namespace pdlvo

@@ -309,6 +309,23 @@ TEST(PhotometricFactor, OutsideResidualBoundsEveryInsideResidualUnderBrightnessC
   }
 }
 
+TEST(PhotometricFactor, FrozenOutsideResidualsReplaceTheBound) {
+  const TestScene scene;
+  std::mt19937 rng(13);
+  auto obs = RandomObservation<8>(rng, scene, 0, 0, Eigen::Isometry3d::Identity(), DsoPattern8());
+  std::array<double, 8> frozen;
+  for (int m = 0; m < 8; ++m) frozen[m] = 3.0 + m;
+  obs.SetOutsideResiduals(frozen);
+  const double far[7] = {0, 100, 0, 0, 0, 0, 1};  // far off to the side: outside
+  const double* params[1] = {far};
+  double r[8];
+  Eigen::Matrix<double, 8, 7, Eigen::RowMajor> J;
+  double* jac[1] = {J.data()};
+  MakeTrackingFactor<8>(obs)->Evaluate(params, r, jac);
+  for (int m = 0; m < 8; ++m) EXPECT_EQ(r[m], frozen[m]);
+  EXPECT_EQ(J.norm(), 0.0);
+}
+
 TEST(PhotometricFactor, MaskedPixelsCountAsOutside) {
   const TestScene scene;
   std::mt19937 rng(11);

@@ -1,0 +1,26 @@
+#pragma once
+// Brightness compensation between a host and a target image (DESIGN.md 4.3):
+// target ~ a * host + b, estimated in closed form by robustly weighted least
+// squares over the current inliers' pattern intensities.
+#include <vector>
+
+namespace pdlvo {
+
+struct Brightness {
+  double a = 1.0;
+  double b = 0.0;
+};
+
+struct IntensityPair {
+  double host;
+  double target;
+};
+
+// Huber-weighted (threshold huber_scale on the residual of the previous
+// estimate) least squares fit of target = a host + b, starting from
+// `previous`. With too few samples or a degenerate spread of host values,
+// only b is re-estimated (a kept); a stays within [min_a, max_a].
+Brightness EstimateBrightness(const std::vector<IntensityPair>& samples, const Brightness& previous,
+                              double huber_scale = 9.0, double min_a = 0.33, double max_a = 3.0);
+
+}  // namespace pdlvo

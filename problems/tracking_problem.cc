@@ -1,0 +1,293 @@
+#include "problems/tracking_problem.h"
+
+#include <ceres/ceres.h>
+#include <glog/logging.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+
+#include "core/image_sampler.h"
+#include "core/pose_manifold.h"
+#include "factors/loss_factory.h"
+#include "factors/photometric_factor.h"
+
+namespace pdlvo {
+namespace {
+
+// Pattern pixels must stay this far inside the images for interpolation.
+constexpr double kPatternRadius = 2.0;
+
+double Millis(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since).count();
+}
+
+template <int N>
+std::array<Eigen::Vector2d, N> Pattern();
+template <>
+std::array<Eigen::Vector2d, 8> Pattern<8>() {
+  return DsoPattern8();
+}
+template <>
+std::array<Eigen::Vector2d, 1> Pattern<1>() {
+  return SinglePixelPattern();
+}
+
+}  // namespace
+
+Tracker::Tracker(const Rig& rig, const TrackingOptions& options) : rig_(rig), options_(options) {
+  CHECK(options.pattern_size == 8 || options.pattern_size == 1) << "pattern_size must be 8 or 1";
+  cameras_ = options.cameras;
+  if (cameras_.empty()) {
+    for (int c = 0; c < rig.num_cameras(); ++c) cameras_.push_back(c);
+  }
+  for (int c : cameras_) CHECK(c >= 0 && c < rig.num_cameras()) << "camera " << c << " is not in the rig";
+  const int n = rig.num_cameras();
+  brightness_.assign(n, std::vector<Brightness>(n));
+}
+
+void Tracker::SetKeyframe(const std::vector<ImagePyramid>& pyramids, const std::vector<DepthPoint>& points) {
+  CHECK_EQ(static_cast<int>(pyramids.size()), rig_.num_cameras());
+  levels_ = options_.max_levels;
+  for (const ImagePyramid& p : pyramids) {
+    if (p.num_levels() > 0) levels_ = std::min(levels_, p.num_levels());
+  }
+  points_.clear();
+  const bool eight = options_.pattern_size == 8;
+  const auto pattern8 = DsoPattern8();
+  for (const DepthPoint& dp : points) {
+    if (std::find(cameras_.begin(), cameras_.end(), dp.camera) == cameras_.end()) continue;
+    const ImagePyramid& pyramid = pyramids[dp.camera];
+    if (pyramid.num_levels() == 0) continue;
+    const RigCamera& cam = rig_.cameras[dp.camera];
+    HostPoint hp;
+    hp.camera = dp.camera;
+    hp.pixel = dp.pixel;
+    hp.depth = dp.depth;
+    hp.p_bk = cam.T_cam_body.inverse() * cam.intrinsics.Unproject(dp.pixel, dp.depth);
+    hp.intensities.resize(levels_);
+    hp.valid.assign(levels_, false);
+    for (int k = 0; k < levels_; ++k) {
+      const ImageSampler sampler(pyramid.level(k));
+      const Eigen::Vector2d uk = PinholeCamera::ToLevel(dp.pixel, k);
+      bool valid = true;
+      for (int m = 0; m < (eight ? 8 : 1) && valid; ++m) {
+        const Eigen::Vector2d q = uk + (eight ? pattern8[m] : Eigen::Vector2d::Zero());
+        valid = sampler.InBounds(q.x(), q.y());
+        if (valid) hp.intensities[k][m] = sampler(q.x(), q.y());
+      }
+      hp.valid[k] = valid;
+    }
+    points_.push_back(std::move(hp));
+  }
+}
+
+template <int N>
+TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, const Eigen::Isometry3d& initial) const {
+  CHECK_EQ(static_cast<int>(current.size()), rig_.num_cameras());
+  const auto start = std::chrono::steady_clock::now();
+  const int n = rig_.num_cameras();
+  const auto pattern = Pattern<N>();
+  TrackingResult result;
+  result.brightness = brightness_;
+  Eigen::Matrix<double, 7, 1> x = PoseToVector(initial);
+  const std::unique_ptr<ceres::LossFunction> loss = MakeLoss(options_.loss, options_.loss_scale, N);
+  PoseManifold manifold;  // not owned by the problems below
+  int levels = levels_;
+  for (int c : cameras_) {
+    if (current[c].num_levels() > 0) levels = std::min(levels, current[c].num_levels());
+  }
+
+  for (int level = levels - 1; level >= 0; --level) {
+    const auto level_start = std::chrono::steady_clock::now();
+    TrackingLevelStats stats;
+    stats.level = level;
+    // Per target camera at this level: sampler and intrinsics.
+    std::vector<ImageSampler> samplers(n);
+    std::vector<PinholeCamera> intrinsics(n);
+    std::vector<bool> available(n, false);
+    for (int c : cameras_) {
+      if (current[c].num_levels() <= level) continue;
+      samplers[c] = ImageSampler(current[c].level(level));
+      intrinsics[c] = rig_.cameras[c].intrinsics.AtLevel(level);
+      available[c] = true;
+    }
+    for (int pass = 0; pass < options_.reselections; ++pass) {
+      const Eigen::Isometry3d T = PoseFromArray(x.data());
+      // Select the pairs at the current estimate.
+      std::vector<PhotometricObservation<N>> blocks;
+      std::vector<const HostPoint*> hosts;  // per block
+      std::vector<int> targets;            // per block
+      std::vector<double> block_rms;       // per block, at the current estimate
+      std::vector<std::array<double, N>> target_intensities;  // per block
+      for (const HostPoint& hp : points_) {
+        if (!hp.valid[level]) continue;
+        const Eigen::Vector3d p_bf = T * hp.p_bk;
+        for (int l : cameras_) {
+          if (!available[l] || (!options_.cross_view && l != hp.camera)) continue;
+          const RigCamera& target = rig_.cameras[l];
+          const Eigen::Vector3d p_cl = target.T_cam_body * p_bf;
+          if (p_cl.z() < kMinDepth) continue;
+          const Eigen::Vector2d uv = intrinsics[l].Project(p_cl);
+          if (!intrinsics[l].IsInside(uv, kPatternRadius)) continue;
+          PhotometricObservation<N> obs;
+          obs.host_pixel = hp.pixel;
+          obs.host_depth = hp.depth;
+          obs.host_camera = rig_.cameras[hp.camera].intrinsics;
+          obs.T_hostcam_body = rig_.cameras[hp.camera].T_cam_body;
+          for (int m = 0; m < N; ++m) obs.host_intensities[m] = hp.intensities[level][m];
+          obs.T_targetcam_body = target.T_cam_body;
+          obs.target_camera = intrinsics[l];
+          obs.target_image = &samplers[l];
+          obs.offsets = pattern;
+          const Brightness& ab = result.brightness[hp.camera][l];
+          obs.a = ab.a;
+          obs.b = ab.b;
+          double r[N];
+          if (!obs.Residuals(p_bf, r)) continue;
+          double sq = 0.0;
+          for (int m = 0; m < N; ++m) sq += r[m] * r[m];
+          block_rms.push_back(std::sqrt(sq / N));
+          std::array<double, N> targets_m;
+          // The target intensity is the residual plus the prediction.
+          for (int m = 0; m < N; ++m) targets_m[m] = r[m] + ab.a * obs.host_intensities[m] + ab.b;
+          target_intensities.push_back(targets_m);
+          blocks.push_back(obs);
+          hosts.push_back(&hp);
+          targets.push_back(l);
+        }
+      }
+      // Outliers: blocks far above the typical residual (the threshold adapts
+      // to how far the estimate still is from the solution).
+      if (!block_rms.empty()) {
+        std::vector<double> sorted = block_rms;
+        std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+        const double threshold = std::max(options_.outlier_rms, 2.0 * sorted[sorted.size() / 2]);
+        std::size_t kept = 0;
+        for (std::size_t i = 0; i < blocks.size(); ++i) {
+          if (block_rms[i] > threshold) continue;
+          blocks[kept] = blocks[i];
+          hosts[kept] = hosts[i];
+          targets[kept] = targets[i];
+          target_intensities[kept] = target_intensities[i];
+          ++kept;
+        }
+        blocks.resize(kept);
+        hosts.resize(kept);
+        targets.resize(kept);
+        target_intensities.resize(kept);
+      }
+      std::vector<std::vector<std::vector<IntensityPair>>> samples(n, std::vector<std::vector<IntensityPair>>(n));
+      for (std::size_t i = 0; i < blocks.size(); ++i) {
+        for (int m = 0; m < N; ++m)
+          samples[hosts[i]->camera][targets[i]].push_back({blocks[i].host_intensities[m], target_intensities[i][m]});
+      }
+      // Brightness per pair from its blocks, then the blocks take it.
+      for (int j = 0; j < n; ++j) {
+        for (int l = 0; l < n; ++l) {
+          if (!samples[j][l].empty())
+            result.brightness[j][l] = EstimateBrightness(samples[j][l], result.brightness[j][l], options_.loss_scale);
+        }
+      }
+      for (std::size_t i = 0; i < blocks.size(); ++i) {
+        blocks[i].a = result.brightness[hosts[i]->camera][targets[i]].a;
+        blocks[i].b = result.brightness[hosts[i]->camera][targets[i]].b;
+        std::array<double, N> r;
+        blocks[i].Residuals(Eigen::Vector3d(T * hosts[i]->p_bk), r.data());
+        blocks[i].SetOutsideResiduals(r);
+      }
+      stats.residuals = static_cast<int>(blocks.size());
+      if (static_cast<int>(blocks.size()) < options_.min_residuals) break;
+
+      ceres::Problem::Options problem_options;
+      problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+      problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+      problem_options.enable_fast_removal = false;
+      ceres::Problem problem(problem_options);
+      problem.AddParameterBlock(x.data(), 7, &manifold);
+      for (const PhotometricObservation<N>& obs : blocks) {
+        problem.AddResidualBlock(
+            MakeTrackingFactor<N>(obs, options_.analytic ? Differentiation::kAnalytic : Differentiation::kAutomatic)
+                .release(),
+            loss.get(), x.data());
+      }
+      ceres::Solver::Options solver_options;
+      solver_options.linear_solver_type = ceres::DENSE_QR;
+      solver_options.max_num_iterations = level == levels - 1 ? 2 * options_.iterations_per_solve
+                                                               : options_.iterations_per_solve;
+      solver_options.num_threads = 1;
+      solver_options.minimizer_progress_to_stdout = false;
+      solver_options.logging_type = ceres::SILENT;
+      solver_options.function_tolerance = 1e-5;
+      solver_options.parameter_tolerance = 1e-7;
+      ceres::Solver::Summary summary;
+      ceres::Solve(solver_options, &problem, &summary);
+      stats.iterations += static_cast<int>(summary.iterations.size()) - 1;
+      // RMSE per pattern pixel over the blocks at the solution.
+      double sq = 0.0;
+      const Eigen::Isometry3d T_new = PoseFromArray(x.data());
+      for (std::size_t i = 0; i < blocks.size(); ++i) {
+        double r[N];
+        blocks[i].Residuals(Eigen::Vector3d(T_new * hosts[i]->p_bk), r);
+        for (int m = 0; m < N; ++m) sq += r[m] * r[m];
+      }
+      stats.rmse = std::sqrt(sq / (N * blocks.size()));
+      result.pair_residuals = Eigen::MatrixXi::Zero(n, n);
+      for (std::size_t i = 0; i < blocks.size(); ++i) ++result.pair_residuals(hosts[i]->camera, targets[i]);
+    }
+    stats.time_ms = Millis(level_start);
+    result.iterations += stats.iterations;
+    result.levels.push_back(stats);
+  }
+  result.T_cur_kf = PoseFromArray(x.data());
+  result.time_ms = Millis(start);
+  const TrackingLevelStats& finest = result.levels.back();
+  result.rmse = finest.rmse;
+  result.residuals = finest.residuals;
+  if (finest.level != 0 || finest.residuals < options_.min_residuals) {
+    result.failure = "too few residuals (" + std::to_string(finest.residuals) + ")";
+  } else if (!(finest.rmse <= options_.max_rmse)) {
+    result.failure = "RMSE too high (" + std::to_string(finest.rmse) + ")";
+  } else {
+    result.success = true;
+  }
+  return result;
+}
+
+TrackingResult Tracker::Track(const std::vector<ImagePyramid>& current, const Eigen::Isometry3d& initial) const {
+  return options_.pattern_size == 8 ? TrackImpl<8>(current, initial) : TrackImpl<1>(current, initial);
+}
+
+TrackingResult Tracker::TrackWithGuesses(const std::vector<ImagePyramid>& current,
+                                         const std::vector<Eigen::Isometry3d>& guesses, double good_rmse) const {
+  CHECK(!guesses.empty());
+  TrackingResult best;
+  bool have_success = false;
+  for (int g = 0; g < static_cast<int>(guesses.size()); ++g) {
+    TrackingResult r = Track(current, guesses[g]);
+    r.guess = g;
+    if (r.success && r.rmse <= good_rmse) return r;
+    if (r.success && (!have_success || r.rmse < best.rmse)) {
+      best = r;
+      have_success = true;
+    } else if (!have_success) {
+      best = r;
+    }
+  }
+  return best;
+}
+
+std::vector<Eigen::Isometry3d> TrackingGuesses(const Eigen::Isometry3d& prediction, double angle_rad) {
+  std::vector<Eigen::Isometry3d> guesses = {prediction, Eigen::Isometry3d::Identity()};
+  for (int axis = 0; axis < 3; ++axis) {
+    for (double sign : {1.0, -1.0}) {
+      Eigen::Vector3d phi = Eigen::Vector3d::Zero();
+      phi[axis] = sign * angle_rad;
+      guesses.push_back(prediction * MakeIsometry(SO3ExpQuaternion(phi), Eigen::Vector3d::Zero()));
+    }
+  }
+  return guesses;
+}
+
+}  // namespace pdlvo

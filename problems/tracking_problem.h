@@ -1,0 +1,110 @@
+#pragma once
+// Direct tracking of the current frame against the newest keyframe over all
+// camera pairs (paper Eq. 3-5): T_cur_kf from photometric residuals of the
+// keyframe's points in every current camera where they land, coarse to fine
+// over the image pyramids.
+//
+// Per level: the pairs are selected at the current estimate (a point of
+// keyframe camera j enters a block for current camera l when it projects
+// inside l's image, in front of it, and its residual is not an outlier), the
+// brightness (a, b) of each (j, l) pair is re-estimated in closed form from
+// those blocks, the one-block Ceres problem is solved, and this repeats
+// `reselections` times so points that moved into another camera follow.
+#include <Eigen/Geometry>
+
+#include <string>
+#include <vector>
+
+#include "core/depth_point.h"
+#include "core/image_pyramid.h"
+#include "core/rig.h"
+#include "problems/brightness.h"
+
+namespace pdlvo {
+
+struct TrackingOptions {
+  bool cross_view = true;            // all N x N pairs; false: same camera only
+  std::vector<int> cameras;          // cameras used (host and target); empty = all
+  std::string loss = "huber";
+  double loss_scale = 9.0;           // per pattern pixel, intensity units
+  int pattern_size = 8;              // 8 (DSO) or 1
+  int max_levels = 5;                // coarsest level used (pyramids permitting)
+  int iterations_per_solve = 8;
+  int reselections = 2;              // solves per level
+  double outlier_rms = 30.0;         // per-pixel RMS residual above which a block is left out
+  double max_rmse = 20.0;            // verdict: failure above this final RMSE
+  int min_residuals = 60;            // verdict: failure with fewer blocks
+  bool analytic = true;              // analytic (fast) or automatic (reference) derivatives
+};
+
+struct TrackingLevelStats {
+  int level = 0;
+  int residuals = 0;
+  double rmse = 0.0;
+  int iterations = 0;
+  double time_ms = 0.0;
+};
+
+struct TrackingResult {
+  bool success = false;
+  std::string failure;  // why not, when !success
+  Eigen::Isometry3d T_cur_kf = Eigen::Isometry3d::Identity();
+  double rmse = 0.0;    // per pattern pixel, at the finest level
+  int residuals = 0;    // blocks at the finest level
+  int iterations = 0;
+  double time_ms = 0.0;
+  int guess = 0;        // which initial guess won
+  std::vector<TrackingLevelStats> levels;  // coarse to fine
+  Eigen::MatrixXi pair_residuals;          // [keyframe camera][current camera], finest level
+  std::vector<std::vector<Brightness>> brightness;  // [keyframe camera][current camera]
+};
+
+class Tracker {
+ public:
+  Tracker(const Rig& rig, const TrackingOptions& options);
+
+  // The keyframe: one pyramid per camera (an empty pyramid: camera missing)
+  // and its points. Precomputes the points' pattern intensities per level.
+  void SetKeyframe(const std::vector<ImagePyramid>& pyramids, const std::vector<DepthPoint>& points);
+
+  // Tracks `current` (one pyramid per camera) from one initial guess.
+  TrackingResult Track(const std::vector<ImagePyramid>& current, const Eigen::Isometry3d& initial) const;
+
+  // DSO-style: tries the guesses in order and returns the first success whose
+  // RMSE is at most `good_rmse`, else the success with the lowest RMSE, else
+  // the last failure.
+  TrackingResult TrackWithGuesses(const std::vector<ImagePyramid>& current,
+                                  const std::vector<Eigen::Isometry3d>& guesses, double good_rmse) const;
+
+  // Brightness estimates to start from (e.g. those of the previous frame).
+  void SetBrightness(const std::vector<std::vector<Brightness>>& brightness) { brightness_ = brightness; }
+
+  int num_levels() const { return levels_; }
+
+ private:
+  struct HostPoint {
+    int camera;
+    Eigen::Vector2d pixel;
+    double depth;
+    Eigen::Vector3d p_bk;  // in the keyframe body frame
+    // Pattern intensities per level; valid[k] false where the pattern leaves the host image.
+    std::vector<std::array<double, 8>> intensities;
+    std::vector<bool> valid;
+  };
+
+  template <int N>
+  TrackingResult TrackImpl(const std::vector<ImagePyramid>& current, const Eigen::Isometry3d& initial) const;
+
+  Rig rig_;
+  TrackingOptions options_;
+  std::vector<int> cameras_;
+  int levels_ = 1;
+  std::vector<HostPoint> points_;
+  std::vector<std::vector<Brightness>> brightness_;
+};
+
+// Initial guesses in DSO's spirit: the given motion prediction, zero motion,
+// and the prediction with small rotations about each axis (+- angle_rad).
+std::vector<Eigen::Isometry3d> TrackingGuesses(const Eigen::Isometry3d& prediction, double angle_rad = 0.035);
+
+}  // namespace pdlvo

@@ -1,0 +1,2 @@
+pdlvo_add_gtest(test_brightness SOURCES test_brightness.cc LIBS pdlvo_problems)
+pdlvo_add_gtest(test_tracking_problem SOURCES test_tracking_problem.cc LIBS pdlvo_problems pdlvo_odometry pdlvo_synthetic)
