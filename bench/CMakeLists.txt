@@ -1,3 +1,7 @@
 # Benchmarks: built by default, never run by ctest. Run them by hand (README).
 add_executable(pdlvo_bench_factors bench_factors.cc)
 target_link_libraries(pdlvo_bench_factors PRIVATE pdlvo_factors benchmark::benchmark)
+
+add_executable(pdlvo_bench_tracking bench_tracking.cc)
+target_link_libraries(pdlvo_bench_tracking PRIVATE pdlvo_problems pdlvo_odometry pdlvo_synthetic benchmark::benchmark)
+target_compile_definitions(pdlvo_bench_tracking PRIVATE PDLVO_DATA_DIR="${PDLVO_DATA_DIR}")

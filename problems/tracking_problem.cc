@@ -113,15 +113,20 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
       intrinsics[c] = rig_.cameras[c].intrinsics.AtLevel(level);
       available[c] = true;
     }
-    for (int pass = 0; pass < options_.reselections; ++pass) {
+    // The finest level starts at the converged coarser estimate: one selection suffices.
+    const int passes = level == 0 ? 1 : options_.reselections;
+    for (int pass = 0; pass < passes; ++pass) {
       const Eigen::Isometry3d T = PoseFromArray(x.data());
       // Select the pairs at the current estimate.
       std::vector<PhotometricObservation<N>> blocks;
+      blocks.reserve(2 * points_.size());
       std::vector<const HostPoint*> hosts;  // per block
       std::vector<int> targets;            // per block
       std::vector<double> block_rms;       // per block, at the current estimate
       std::vector<std::array<double, N>> target_intensities;  // per block
-      for (const HostPoint& hp : points_) {
+      const int stride = std::min(1 << level, std::max(1, options_.max_coarse_stride));
+      for (std::size_t index = 0; index < points_.size(); index += stride) {
+        const HostPoint& hp = points_[index];
         if (!hp.valid[level]) continue;
         const Eigen::Vector3d p_bf = T * hp.p_bk;
         for (int l : cameras_) {
@@ -148,10 +153,15 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
           if (!obs.Residuals(p_bf, r)) continue;
           double sq = 0.0;
           for (int m = 0; m < N; ++m) sq += r[m] * r[m];
-          block_rms.push_back(std::sqrt(sq / N));
           std::array<double, N> targets_m;
           // The target intensity is the residual plus the prediction.
-          for (int m = 0; m < N; ++m) targets_m[m] = r[m] + ab.a * obs.host_intensities[m] + ab.b;
+          bool saturated = false;
+          for (int m = 0; m < N; ++m) {
+            targets_m[m] = r[m] + ab.a * obs.host_intensities[m] + ab.b;
+            saturated = saturated || targets_m[m] >= options_.saturation;
+          }
+          if (saturated) continue;  // a clipped pixel says nothing about the motion
+          block_rms.push_back(std::sqrt(sq / N));
           target_intensities.push_back(targets_m);
           blocks.push_back(obs);
           hosts.push_back(&hp);
@@ -204,6 +214,7 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
       problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
       problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
       problem_options.enable_fast_removal = false;
+      problem_options.disable_all_safety_checks = true;  // the blocks are built right here
       ceres::Problem problem(problem_options);
       problem.AddParameterBlock(x.data(), 7, &manifold);
       for (const PhotometricObservation<N>& obs : blocks) {
@@ -213,7 +224,7 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
             loss.get(), x.data());
       }
       ceres::Solver::Options solver_options;
-      solver_options.linear_solver_type = ceres::DENSE_QR;
+      solver_options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
       solver_options.max_num_iterations = level == levels - 1 ? 2 * options_.iterations_per_solve
                                                                : options_.iterations_per_solve;
       solver_options.num_threads = 1;

@@ -31,7 +31,11 @@ struct TrackingOptions {
   int max_levels = 5;                // coarsest level used (pyramids permitting)
   int iterations_per_solve = 8;
   int reselections = 2;              // solves per level
+  // Level k uses every (2^k)-th point, at most coarse_stride apart: coarse
+  // images need far fewer points to find the basin, and they cost as much.
+  int max_coarse_stride = 8;
   double outlier_rms = 30.0;         // per-pixel RMS residual above which a block is left out
+  double saturation = 250.0;         // blocks with a target pattern pixel at or above this are left out
   double max_rmse = 20.0;            // verdict: failure above this final RMSE
   int min_residuals = 60;            // verdict: failure with fewer blocks
   bool analytic = true;              // analytic (fast) or automatic (reference) derivatives

@@ -12,3 +12,6 @@ target_link_libraries(pdlvo_synth PRIVATE pdlvo_tool_common pdlvo_synthetic)
 
 add_executable(pdlvo_associate pdlvo_associate.cc)
 target_link_libraries(pdlvo_associate PRIVATE pdlvo_tool_common pdlvo_odometry)
+
+add_executable(pdlvo_track pdlvo_track.cc)
+target_link_libraries(pdlvo_track PRIVATE pdlvo_tool_common pdlvo_odometry pdlvo_problems)

@@ -39,6 +39,8 @@ class JsonObjectWriter {
   void AddBool(const std::string& key, bool value) {
     members_.emplace_back(key, value ? "true" : "false");
   }
+  // Already-formatted JSON (e.g. a nested array of numbers).
+  void AddRaw(const std::string& key, const std::string& json) { members_.emplace_back(key, json); }
   // A list of objects, for nested results.
   void AddObjectArray(const std::string& key, const std::vector<JsonObjectWriter>& objects) {
     std::string text = "[";

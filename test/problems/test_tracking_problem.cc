@@ -55,8 +55,13 @@ double Median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+const Sequence& Campus() {
+  static const Sequence seq("campus_day", 12);
+  return seq;
+}
+
 TEST(TrackingProblem, CampusFromIdentityIsAccurate) {
-  const Sequence seq("campus_day", 12);
+  const Sequence& seq = Campus();
   Tracker tracker(seq.reader->rig(), TrackingOptions());
   std::vector<double> trans, rot;
   for (int gap = 1; gap <= 3; ++gap) {
@@ -72,6 +77,139 @@ TEST(TrackingProblem, CampusFromIdentityIsAccurate) {
   std::printf("campus_day from identity: median translation error %.4f m, rotation %.4f deg\n", Median(trans), Median(rot));
   EXPECT_LT(Median(trans), 0.01);
   EXPECT_LT(Median(rot), 0.05);
+}
+
+
+TEST(TrackingProblem, ConvergesFromPerturbedGroundTruth) {
+  const Sequence& seq = Campus();
+  Tracker tracker(seq.reader->rig(), TrackingOptions());
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> angle(0.0, 5.0), length(0.0, 0.3);
+  int converged = 0, trials = 0;
+  for (int k = 0; k + 1 < 12; k += 2) {
+    tracker.SetKeyframe(seq.pyramids[k], seq.points[k]);
+    const Eigen::Isometry3d truth = seq.GroundTruth(k, k + 1);
+    for (int i = 0; i < 4; ++i) {
+      const Eigen::Isometry3d delta = MakeIsometry(
+          SO3ExpQuaternion(angle(rng) * M_PI / 180.0 * testing::RandomVector3(rng, 1.0).normalized()),
+          length(rng) * testing::RandomVector3(rng, 1.0).normalized());
+      const TrackingResult r = tracker.Track(seq.pyramids[k + 1], truth * delta);
+      const Errors e = ErrorOf(r.T_cur_kf, truth);
+      ++trials;
+      if (r.success && e.trans_m < 0.01 && e.rot_deg < 0.05) ++converged;
+    }
+  }
+  std::printf("converged from up to 5 deg / 0.3 m: %d of %d\n", converged, trials);
+  EXPECT_GE(converged, 0.95 * trials);
+}
+
+TEST(TrackingProblem, EveryLossWorks) {
+  const Sequence& seq = Campus();
+  const Eigen::Isometry3d truth = seq.GroundTruth(2, 3);
+  for (const std::string loss : {"huber", "cauchy", "tukey", "soft_l1", "arctan", "trivial"}) {
+    TrackingOptions options;
+    options.loss = loss;
+    Tracker tracker(seq.reader->rig(), options);
+    tracker.SetKeyframe(seq.pyramids[2], seq.points[2]);
+    const TrackingResult r = tracker.Track(seq.pyramids[3], Eigen::Isometry3d::Identity());
+    const Errors e = ErrorOf(r.T_cur_kf, truth);
+    std::printf("loss %-8s: success %d, error %.4f m %.4f deg, rmse %.2f, %d iterations\n", loss.c_str(), r.success,
+                e.trans_m, e.rot_deg, r.rmse, r.iterations);
+    EXPECT_GT(r.iterations, 0) << loss;
+  }
+}
+
+// Tracks frame k+gap against keyframe k with and without cross-view pairs.
+struct Comparison {
+  int cross_ok = 0, same_ok = 0, cross_only = 0, trials = 0;
+  std::vector<double> cross_err, same_err;
+  bool off_diagonal = false;
+};
+
+Comparison CompareCrossView(const Sequence& seq, int frames, int gap, const std::vector<int>& cameras_same) {
+  Comparison c;
+  TrackingOptions cross;
+  TrackingOptions same;
+  same.cross_view = false;
+  same.cameras = cameras_same;
+  Tracker tc(seq.reader->rig(), cross), ts(seq.reader->rig(), same);
+  for (int k = 0; k + gap < frames; ++k) {
+    tc.SetKeyframe(seq.pyramids[k], seq.points[k]);
+    ts.SetKeyframe(seq.pyramids[k], seq.points[k]);
+    const Eigen::Isometry3d truth = seq.GroundTruth(k, k + gap);
+    const TrackingResult rc = tc.Track(seq.pyramids[k + gap], Eigen::Isometry3d::Identity());
+    const TrackingResult rs = ts.Track(seq.pyramids[k + gap], Eigen::Isometry3d::Identity());
+    const Errors ec = ErrorOf(rc.T_cur_kf, truth), es = ErrorOf(rs.T_cur_kf, truth);
+    const bool ok_c = rc.success && ec.trans_m < 0.05 && ec.rot_deg < 0.5;
+    const bool ok_s = rs.success && es.trans_m < 0.05 && es.rot_deg < 0.5;
+    c.cross_ok += ok_c;
+    c.same_ok += ok_s;
+    c.cross_only += ok_c && !ok_s;
+    ++c.trials;
+    c.cross_err.push_back(ec.trans_m);
+    c.same_err.push_back(es.trans_m);
+    for (int j = 0; j < rc.pair_residuals.rows(); ++j)
+      for (int l = 0; l < rc.pair_residuals.cols(); ++l)
+        if (j != l && rc.pair_residuals(j, l) > 0) c.off_diagonal = true;
+  }
+  return c;
+}
+
+TEST(TrackingProblem, CrossViewPairsHelpInFastTurns) {
+  const Sequence seq("fast_turns", 26);
+  for (int gap : {1, 2}) {
+    const Comparison c = CompareCrossView(seq, 26, gap, {});
+    std::printf("fast_turns gap %d: cross-view ok %d/%d (median err %.4f m), same-view ok %d/%d (median err %.4f m), "
+                "cross-view only %d\n",
+                gap, c.cross_ok, c.trials, Median(c.cross_err), c.same_ok, c.trials, Median(c.same_err), c.cross_only);
+    EXPECT_TRUE(c.off_diagonal);
+    EXPECT_GE(c.cross_ok, c.same_ok);
+    EXPECT_LE(Median(c.cross_err), Median(c.same_err) + 0.002);
+  }
+}
+
+TEST(TrackingProblem, PanoramaSurvivesABlindedFrontCamera) {
+  synthetic::Scenario scenario = synthetic::ReadScenarioYaml(kScenarios + "/front_overexposed.yaml");
+  const int front = scenario.effects[0].camera;
+  scenario.effects[0].first_frame = 0;  // blinded from the start
+  testing::TempDir dir;
+  synthetic::SynthesisOptions options;
+  options.frames = 8;
+  options.scale = 0.5;
+  synthetic::SynthesizeSequence(scenario, dir.File("seq"), options);
+  const SequenceReader reader(dir.File("seq"));
+  TrackingOptions all, front_only;
+  front_only.cameras = {front};
+  Tracker ta(reader.rig(), all), tf(reader.rig(), front_only);
+  int all_ok = 0, front_ok = 0, trials = 0;
+  const auto& gt = *reader.ground_truth();
+  std::vector<std::vector<ImagePyramid>> pyramids;
+  std::vector<std::vector<DepthPoint>> points;
+  for (int i = 0; i < 8; ++i) {
+    const Frame f = reader.ReadFrame(i);
+    pyramids.push_back(BuildPyramids(f.images, {}));
+    points.push_back(SelectPoints(f.images, reader.rig(), ProjectScan(f.scan, reader.rig(), {}), {}));
+  }
+  for (int k = 0; k + 1 < 8; ++k) {
+    const Eigen::Isometry3d truth = gt[k + 1].T_w_b.inverse() * gt[k].T_w_b;
+    ta.SetKeyframe(pyramids[k], points[k]);
+    tf.SetKeyframe(pyramids[k], points[k]);
+    // As the odometry does: constant velocity, the previous frame's motion.
+    const Eigen::Isometry3d prediction = k >= 1 ? gt[k].T_w_b.inverse() * gt[k - 1].T_w_b : Eigen::Isometry3d::Identity();
+    const TrackingResult ra = ta.Track(pyramids[k + 1], prediction);
+    const TrackingResult rf = tf.Track(pyramids[k + 1], prediction);
+    const Errors ea = ErrorOf(ra.T_cur_kf, truth), ef = ErrorOf(rf.T_cur_kf, truth);
+    std::printf("  keyframe %d: all cameras %.4f m %.4f deg (%s), front alone %.4f m %.4f deg (%s)\n", k, ea.trans_m,
+                ea.rot_deg, ra.success ? "ok" : ra.failure.c_str(), ef.trans_m, ef.rot_deg,
+                rf.success ? "ok" : rf.failure.c_str());
+    all_ok += ra.success && ea.trans_m < 0.01 && ea.rot_deg < 0.1;
+    front_ok += rf.success && ef.trans_m < 0.01 && ef.rot_deg < 0.1;
+    ++trials;
+  }
+  std::printf("front camera blinded: all cameras ok %d/%d, front camera alone ok %d/%d\n", all_ok, trials, front_ok,
+              trials);
+  EXPECT_EQ(all_ok, trials);
+  EXPECT_LE(front_ok, trials / 2);
 }
 
 }  // namespace

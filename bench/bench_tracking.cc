@@ -1,0 +1,70 @@
+// Time to track one frame against a keyframe at full size (5 x 616x808,
+// default point count) on one core, analytic vs automatic derivatives.
+// Renders two campus_day frames once (a few seconds) before timing.
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+
+#include "core/sequence.h"
+#include "odometry/frontend/lidar_projection.h"
+#include "odometry/frontend/point_selector.h"
+#include "problems/tracking_problem.h"
+#include "synthetic/synthesizer.h"
+
+namespace pdlvo {
+namespace {
+
+struct Setup {
+  Setup() {
+    const std::string dir = (std::filesystem::temp_directory_path() / "pdlvo_bench_tracking").string();
+    std::filesystem::remove_all(dir);
+    synthetic::SynthesisOptions options;
+    options.frames = 6;
+    synthetic::SynthesizeSequence(synthetic::ReadScenarioYaml(PDLVO_DATA_DIR "/scenarios/campus_day.yaml"), dir,
+                                  options);
+    const SequenceReader reader(dir);
+    rig = reader.rig();
+    const Frame kf = reader.ReadFrame(4), cur = reader.ReadFrame(5);
+    keyframe = BuildPyramids(kf.images, {});
+    current = BuildPyramids(cur.images, {});
+    points = SelectPoints(kf.images, rig, ProjectScan(kf.scan, rig, {}), {});
+    std::filesystem::remove_all(dir);
+  }
+  Rig rig;
+  std::vector<ImagePyramid> keyframe, current;
+  std::vector<DepthPoint> points;
+};
+
+const Setup& TheSetup() {
+  static const Setup setup;
+  return setup;
+}
+
+void Run(benchmark::State& state, bool analytic, bool cross_view) {
+  const Setup& s = TheSetup();
+  TrackingOptions options;
+  options.analytic = analytic;
+  options.cross_view = cross_view;
+  Tracker tracker(s.rig, options);
+  tracker.SetKeyframe(s.keyframe, s.points);
+  TrackingResult r;
+  for (auto _ : state) {
+    r = tracker.Track(s.current, Eigen::Isometry3d::Identity());
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["iterations"] = r.iterations;
+  state.counters["blocks"] = r.residuals;
+  state.counters["success"] = r.success;
+}
+
+void BM_TrackAnalytic(benchmark::State& s) { Run(s, true, true); }
+void BM_TrackAutodiff(benchmark::State& s) { Run(s, false, true); }
+void BM_TrackAnalyticSameViewOnly(benchmark::State& s) { Run(s, true, false); }
+BENCHMARK(BM_TrackAnalytic)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TrackAutodiff)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TrackAnalyticSameViewOnly)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace pdlvo
+
+BENCHMARK_MAIN();

@@ -1,0 +1,137 @@
+// Tracks one frame against a keyframe over all camera pairs.
+#include <gflags/gflags.h>
+
+#include <cstdio>
+#include <iostream>
+#include <random>
+
+#include "core/errors.h"
+#include "core/json_writer.h"
+#include "core/sequence.h"
+#include "factors/loss_factory.h"
+#include "odometry/frontend/lidar_projection.h"
+#include "odometry/frontend/point_selector.h"
+#include "problems/tracking_problem.h"
+#include "tool_common.h"
+
+DEFINE_string(sequence, "", "pdlvo sequence folder. Required.");
+DEFINE_int32(keyframe, 0, "Keyframe number (0-based row of frames.csv); its LiDAR scan gives the depths.");
+DEFINE_int32(frame, 1, "Frame to track against the keyframe.");
+DEFINE_string(init, "identity", "Initial T_cur_kf: identity, gt (ground truth), or constant_velocity (the ground-truth "
+                                "motion of the same gap before the keyframe).");
+DEFINE_double(perturb_rot_deg, 0.0, "Perturb the initial guess by a random rotation of this angle (degrees).");
+DEFINE_double(perturb_trans_m, 0.0, "Perturb the initial guess by a random translation of this length (m).");
+DEFINE_int32(seed, 1, "Seed of the perturbation.");
+DEFINE_bool(cross_view, true, "Use all keyframe-camera x current-camera pairs (false: same camera only).");
+DEFINE_string(cameras, "all", "Cameras to use: all, or a list such as 0,2.");
+DEFINE_string(loss, "huber", "Robust loss: huber, cauchy, tukey, soft_l1, arctan, trivial.");
+DEFINE_double(loss_scale, 9.0, "Loss scale per pattern pixel (intensity units).");
+DEFINE_int32(points, 2000, "Keyframe points for the whole rig.");
+DEFINE_bool(guesses, false, "Also try DSO-style alternative initial guesses if the first fails.");
+DEFINE_string(json, "", "Write the result as JSON to this file.");
+
+namespace {
+
+Eigen::Isometry3d GroundTruthMotion(const pdlvo::SequenceReader& reader, int keyframe, int frame) {
+  if (!reader.ground_truth()) throw pdlvo::InputError(reader.dir() + ": this needs groundtruth.tum");
+  const auto& gt = *reader.ground_truth();
+  if (keyframe < 0 || frame < 0 || keyframe >= static_cast<int>(gt.size()) || frame >= static_cast<int>(gt.size()))
+    throw pdlvo::InputError(reader.dir() + ": groundtruth.tum has no pose for these frames");
+  return gt[frame].T_w_b.inverse() * gt[keyframe].T_w_b;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  pdlvo::tools::ParseFlags(
+      &argc, &argv,
+      "pdlvo_track --sequence=DIR --keyframe=I --frame=J [--init=identity|gt|constant_velocity]\n"
+      "            [--perturb_rot_deg=X --perturb_trans_m=Y --seed=S] [--cross_view=true|false]\n"
+      "            [--cameras=all|0,2,...] [--loss=huber --loss_scale=9] [--json=FILE]\n"
+      "Selects the keyframe's points with LiDAR depth, tracks frame J against keyframe I with photometric\n"
+      "residuals between all camera pairs, prints T_cur_kf and, with ground truth, its error.",
+      __FILE__);
+  return pdlvo::tools::RunTool("pdlvo_track", [] {
+    if (FLAGS_sequence.empty()) throw pdlvo::InputError("--sequence is required (see --help)");
+    const pdlvo::SequenceReader reader(FLAGS_sequence);
+    const pdlvo::Rig& rig = reader.rig();
+    pdlvo::TrackingOptions options;
+    options.cross_view = FLAGS_cross_view;
+    options.loss = FLAGS_loss;
+    options.loss_scale = FLAGS_loss_scale;
+    if (FLAGS_cameras != "all") {
+      options.cameras = pdlvo::tools::ParseIntList(FLAGS_cameras, "cameras");
+      for (int c : options.cameras)
+        if (c < 0 || c >= rig.num_cameras())
+          throw pdlvo::InputError("--cameras: " + std::to_string(c) + " is not a camera of the rig (0.." +
+                                  std::to_string(rig.num_cameras() - 1) + ")");
+    }
+    pdlvo::MakeLoss(options.loss, options.loss_scale);  // a bad name fails here, with the valid ones
+    Eigen::Isometry3d init = Eigen::Isometry3d::Identity();
+    if (FLAGS_init == "gt") {
+      init = GroundTruthMotion(reader, FLAGS_keyframe, FLAGS_frame);
+    } else if (FLAGS_init == "constant_velocity") {
+      const int gap = FLAGS_frame - FLAGS_keyframe;
+      init = GroundTruthMotion(reader, FLAGS_keyframe - gap, FLAGS_keyframe);
+    } else if (FLAGS_init != "identity") {
+      throw pdlvo::InputError("--init must be identity, gt or constant_velocity, not '" + FLAGS_init + "'");
+    }
+    if (FLAGS_perturb_rot_deg > 0.0 || FLAGS_perturb_trans_m > 0.0) {
+      std::mt19937 rng(FLAGS_seed);
+      std::normal_distribution<double> n(0.0, 1.0);
+      const Eigen::Vector3d axis = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+      const Eigen::Vector3d dir = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+      init = init * pdlvo::MakeIsometry(pdlvo::SO3ExpQuaternion(FLAGS_perturb_rot_deg * M_PI / 180.0 * axis),
+                                        FLAGS_perturb_trans_m * dir);
+    }
+    const pdlvo::Frame keyframe = reader.ReadFrame(FLAGS_keyframe);
+    const pdlvo::Frame frame = reader.ReadFrame(FLAGS_frame);
+    pdlvo::SelectionOptions selection;
+    selection.target_total = FLAGS_points;
+    const auto points =
+        pdlvo::SelectPoints(keyframe.images, rig, pdlvo::ProjectScan(keyframe.scan, rig, {}), selection);
+    pdlvo::Tracker tracker(rig, options);
+    tracker.SetKeyframe(pdlvo::BuildPyramids(keyframe.images, {}), points);
+    const auto current = pdlvo::BuildPyramids(frame.images, {});
+    const pdlvo::TrackingResult r = FLAGS_guesses ? tracker.TrackWithGuesses(current, pdlvo::TrackingGuesses(init), 12.0)
+                                                  : tracker.Track(current, init);
+
+    const Eigen::Vector3d t = r.T_cur_kf.translation();
+    const Eigen::Quaterniond q(r.T_cur_kf.linear());
+    std::printf("%s%s\nT_cur_kf: t = [%.5f %.5f %.5f] m, q = [%.6f %.6f %.6f %.6f] (x y z w)\n",
+                r.success ? "tracking succeeded" : "tracking FAILED: ", r.failure.c_str(), t.x(), t.y(), t.z(), q.x(),
+                q.y(), q.z(), q.w());
+    std::printf("rmse %.3f over %d blocks, %d iterations, %.1f ms\n", r.rmse, r.residuals, r.iterations, r.time_ms);
+    for (const auto& l : r.levels)
+      std::printf("  level %d: %5d blocks, rmse %7.3f, %2d iterations, %.1f ms\n", l.level, l.residuals, l.rmse,
+                  l.iterations, l.time_ms);
+    std::printf("blocks per (keyframe camera, current camera):\n");
+    for (int j = 0; j < r.pair_residuals.rows(); ++j) {
+      std::printf(" ");
+      for (int l = 0; l < r.pair_residuals.cols(); ++l) std::printf(" %5d", r.pair_residuals(j, l));
+      std::printf("\n");
+    }
+    pdlvo::JsonObjectWriter json;
+    json.AddBool("success", r.success);
+    if (reader.ground_truth()) {
+      const Eigen::Isometry3d d = GroundTruthMotion(reader, FLAGS_keyframe, FLAGS_frame).inverse() * r.T_cur_kf;
+      const double trans = d.translation().norm();
+      const double rot = pdlvo::SO3Log(Eigen::Matrix3d(d.linear())).norm() * 180.0 / M_PI;
+      std::printf("error against ground truth: %.4f m, %.4f deg\n", trans, rot);
+      json.AddNumber("trans_err_m", trans);
+      json.AddNumber("rot_err_deg", rot);
+    }
+    json.AddInteger("iterations", r.iterations);
+    json.AddNumber("time_ms", r.time_ms);
+    json.AddNumber("rmse", r.rmse);
+    std::string pairs = "[";
+    for (int j = 0; j < r.pair_residuals.rows(); ++j) {
+      pairs += j == 0 ? "[" : ", [";
+      for (int l = 0; l < r.pair_residuals.cols(); ++l) pairs += (l == 0 ? "" : ", ") + std::to_string(r.pair_residuals(j, l));
+      pairs += "]";
+    }
+    json.AddRaw("pair_residuals", pairs + "]");
+    if (!FLAGS_json.empty()) json.WriteFile(FLAGS_json);
+    return r.success ? 0 : 2;
+  });
+}
