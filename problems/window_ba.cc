@@ -1,0 +1,349 @@
+#include "problems/window_ba.h"
+
+#include <ceres/ceres.h>
+#include <glog/logging.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "core/image_sampler.h"
+#include "core/pose_manifold.h"
+#include "factors/loss_factory.h"
+#include "factors/photometric_factor.h"
+
+namespace pdlvo {
+namespace {
+
+constexpr int kN = 8;
+constexpr double kPatternRadius = 2.0;
+
+double Millis(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since).count();
+}
+
+}  // namespace
+
+struct WindowBA::Block {
+  int host, target;  // indices into keyframes_
+  int camera;
+  PhotometricObservation<kN> obs;
+};
+
+WindowBA::WindowBA(const Rig& rig, const WindowBAOptions& options) : rig_(rig), options_(options) {}
+
+void WindowBA::AddKeyframe(WindowKeyframe keyframe) {
+  CHECK_EQ(static_cast<int>(keyframe.pyramids.size()), rig_.num_cameras());
+  for (const WindowKeyframe& k : keyframes_) CHECK_NE(k.id, keyframe.id) << "keyframe ids must be unique";
+  keyframes_.push_back(std::move(keyframe));
+}
+
+WindowKeyframe* WindowBA::keyframe(int id) {
+  for (WindowKeyframe& k : keyframes_)
+    if (k.id == id) return &k;
+  return nullptr;
+}
+
+// Samplers of every keyframe camera at one level; kept alive while blocks use them.
+struct LevelImages {
+  std::vector<std::vector<ImageSampler>> samplers;  // [keyframe][camera]
+  std::vector<std::vector<bool>> available;
+};
+
+static LevelImages MakeLevelImages(const std::vector<WindowKeyframe>& keyframes, int cameras, int level) {
+  LevelImages images;
+  images.samplers.assign(keyframes.size(), std::vector<ImageSampler>(cameras));
+  images.available.assign(keyframes.size(), std::vector<bool>(cameras, false));
+  for (std::size_t k = 0; k < keyframes.size(); ++k) {
+    for (int c = 0; c < cameras; ++c) {
+      const ImagePyramid& p = keyframes[k].pyramids[c];
+      if (p.num_levels() <= level) continue;
+      images.samplers[k][c] = ImageSampler(p.level(level));
+      images.available[k][c] = true;
+    }
+  }
+  return images;
+}
+
+namespace {
+
+// Selection shared by Optimize and Linearize.
+template <typename BlockT, typename BrightnessMap>
+std::vector<BlockT> Select(const Rig& rig, const std::vector<WindowKeyframe>& keyframes, const LevelImages& images,
+                           int level, const WindowBAOptions& options, BrightnessMap* brightness, bool update_brightness) {
+  const auto pattern = DsoPattern8();
+  std::vector<BlockT> blocks;
+  std::vector<double> rms;
+  std::vector<std::array<double, kN>> target_values;
+  std::vector<Eigen::Isometry3d> T_w_b;
+  for (const WindowKeyframe& k : keyframes) T_w_b.push_back(PoseFromArray(k.T_w_b.data()));
+  for (int s = 0; s < static_cast<int>(keyframes.size()); ++s) {
+    for (const DepthPoint& dp : keyframes[s].points) {
+      const int j = dp.camera;
+      if (!images.available[s][j]) continue;
+      const RigCamera& cam = rig.cameras[j];
+      const PinholeCamera K = cam.intrinsics.AtLevel(level);
+      std::array<double, kN> host{};
+      const Eigen::Vector2d uk = PinholeCamera::ToLevel(dp.pixel, level);
+      bool host_ok = true;
+      for (int m = 0; m < kN && host_ok; ++m) {
+        const Eigen::Vector2d q = uk + pattern[m];
+        host_ok = images.samplers[s][j].InBounds(q.x(), q.y());
+        if (host_ok) host[m] = images.samplers[s][j](q.x(), q.y());
+      }
+      if (!host_ok) continue;
+      const Eigen::Vector3d p_w = T_w_b[s] * (cam.T_cam_body.inverse() * cam.intrinsics.Unproject(dp.pixel, dp.depth));
+      for (int l = 0; l < static_cast<int>(keyframes.size()); ++l) {
+        if (l == s || !images.available[l][j]) continue;
+        const Eigen::Vector3d p_bl = T_w_b[l].inverse() * p_w;
+        const Eigen::Vector3d p_cl = cam.T_cam_body * p_bl;
+        if (p_cl.z() < kMinDepth) continue;
+        if (!K.IsInside(K.Project(p_cl), kPatternRadius)) continue;
+        BlockT block;
+        block.host = s;
+        block.target = l;
+        block.camera = j;
+        PhotometricObservation<kN>& obs = block.obs;
+        obs.host_pixel = dp.pixel;
+        obs.host_depth = dp.depth;
+        obs.host_camera = cam.intrinsics;
+        obs.T_hostcam_body = cam.T_cam_body;
+        obs.host_intensities = host;
+        obs.T_targetcam_body = cam.T_cam_body;
+        obs.target_camera = K;
+        obs.target_image = &images.samplers[l][j];
+        obs.offsets = pattern;
+        const Brightness ab = (*brightness)[{keyframes[s].id, keyframes[l].id, j}];
+        obs.a = ab.a;
+        obs.b = ab.b;
+        double r[kN];
+        if (!obs.Residuals(p_bl, r)) continue;
+        std::array<double, kN> values;
+        bool saturated = false;
+        double sq = 0.0;
+        for (int m = 0; m < kN; ++m) {
+          values[m] = r[m] + ab.a * host[m] + ab.b;
+          saturated = saturated || values[m] >= options.saturation;
+          sq += r[m] * r[m];
+        }
+        if (saturated) continue;
+        rms.push_back(std::sqrt(sq / kN));
+        target_values.push_back(values);
+        blocks.push_back(block);
+      }
+    }
+  }
+  if (blocks.empty()) return blocks;
+  // Coarse levels start far from the solution: their outlier threshold adapts
+  // to the typical residual. The finest level uses the fixed threshold, so
+  // that a block's selection does not depend on the others (marginalisation
+  // linearises exactly the blocks the solve used).
+  double threshold = options.outlier_rms;
+  if (level > 0) {
+    std::vector<double> sorted = rms;
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    threshold = std::max(threshold, 2.0 * sorted[sorted.size() / 2]);
+  }
+  std::vector<BlockT> kept;
+  std::map<std::tuple<int, int, int>, std::vector<IntensityPair>> samples;
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    if (rms[i] > threshold) continue;
+    kept.push_back(blocks[i]);
+    const BlockT& b = blocks[i];
+    auto& list = samples[{keyframes[b.host].id, keyframes[b.target].id, b.camera}];
+    for (int m = 0; m < kN; ++m) list.push_back({b.obs.host_intensities[m], target_values[i][m]});
+  }
+  if (update_brightness) {
+    for (auto& [key, list] : samples) (*brightness)[key] = EstimateBrightness(list, (*brightness)[key], options.loss_scale);
+  }
+  for (BlockT& b : kept) {
+    const Brightness ab = (*brightness)[{keyframes[b.host].id, keyframes[b.target].id, b.camera}];
+    b.obs.a = ab.a;
+    b.obs.b = ab.b;
+    const Eigen::Vector3d p_bl = PoseFromArray(keyframes[b.target].T_w_b.data()).inverse() *
+                                 (PoseFromArray(keyframes[b.host].T_w_b.data()) * b.obs.HostPointInBody());
+    std::array<double, kN> r;
+    b.obs.Residuals(p_bl, r.data());
+    b.obs.SetOutsideResiduals(r);
+  }
+  return kept;
+}
+
+}  // namespace
+
+WindowBAStats WindowBA::Optimize() {
+  WindowBAStats stats;
+  if (keyframes_.size() < 2) return stats;
+  const std::unique_ptr<ceres::LossFunction> loss = MakeLoss(options_.loss, options_.loss_scale, kN);
+  PoseManifold manifold;
+  int levels = options_.max_levels;
+  for (const WindowKeyframe& k : keyframes_)
+    for (const ImagePyramid& p : k.pyramids)
+      if (p.num_levels() > 0) levels = std::min(levels, p.num_levels());
+  bool first = true;
+  for (int level = levels - 1; level >= 0; --level) {
+    const LevelImages images = MakeLevelImages(keyframes_, rig_.num_cameras(), level);
+    for (int pass = 0; pass < options_.reselections; ++pass) {
+      const auto build_start = std::chrono::steady_clock::now();
+      const std::vector<Block> blocks = Select<Block>(rig_, keyframes_, images, level, options_, &brightness_, true);
+      ceres::Problem::Options problem_options;
+      problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+      problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+      problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+      problem_options.disable_all_safety_checks = true;
+      ceres::Problem problem(problem_options);
+      for (WindowKeyframe& k : keyframes_) problem.AddParameterBlock(k.T_w_b.data(), 7, &manifold);
+      problem.SetParameterBlockConstant(keyframes_.front().T_w_b.data());  // the gauge
+      std::vector<std::unique_ptr<ceres::CostFunction>> factors;
+      for (const Block& b : blocks) {
+        factors.push_back(MakeBAFactor<kN>(b.obs));
+        problem.AddResidualBlock(factors.back().get(), loss.get(), keyframes_[b.host].T_w_b.data(),
+                                 keyframes_[b.target].T_w_b.data());
+      }
+      if (prior_ != nullptr && prior_->rank() > 0) {
+        std::vector<double*> blocks_of_prior;
+        for (int id : prior_->keyframe_ids()) {
+          WindowKeyframe* k = keyframe(id);
+          CHECK(k != nullptr) << "the prior names keyframe " << id << ", which is not in the window";
+          blocks_of_prior.push_back(k->T_w_b.data());
+        }
+        problem.AddResidualBlock(prior_.get(), nullptr, blocks_of_prior);
+      }
+      stats.build_ms += Millis(build_start);
+      const auto solve_start = std::chrono::steady_clock::now();
+      ceres::Solver::Options solver_options;
+      // Each row touches two 6-DoF blocks: the sparse normal equations are
+      // formed far faster than the dense ones of the whole 6n window.
+      solver_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+      solver_options.max_num_iterations = options_.iterations_per_level;
+      solver_options.num_threads = 1;
+      solver_options.logging_type = ceres::SILENT;
+      solver_options.function_tolerance = 1e-6;
+      ceres::Solver::Summary summary;
+      ceres::Solve(solver_options, &problem, &summary);
+      stats.solve_ms += Millis(solve_start);
+      if (first) stats.initial_cost = summary.initial_cost;
+      first = false;
+      stats.final_cost = summary.final_cost;
+      stats.iterations += static_cast<int>(summary.iterations.size()) - 1;
+      stats.residuals = static_cast<int>(blocks.size());
+      if (level == 0) {
+        stats.pair_residuals.clear();
+        for (const Block& b : blocks) ++stats.pair_residuals[{keyframes_[b.host].id, keyframes_[b.target].id}];
+      }
+    }
+  }
+  return stats;
+}
+
+void WindowBA::Linearize(int touching, Eigen::MatrixXd* H, Eigen::VectorXd* g) const {
+  const int n = static_cast<int>(keyframes_.size());
+  H->setZero(6 * n, 6 * n);
+  g->setZero(6 * n);
+  const LevelImages images = MakeLevelImages(keyframes_, rig_.num_cameras(), 0);
+  auto brightness = brightness_;
+  const std::vector<Block> blocks = Select<Block>(rig_, keyframes_, images, 0, options_, &brightness, false);
+  const std::unique_ptr<ceres::LossFunction> loss = MakeLoss(options_.loss, options_.loss_scale, kN);
+  for (const Block& b : blocks) {
+    if (touching >= 0 && b.host != touching && b.target != touching) continue;
+    const auto factor = MakeBAFactor<kN>(b.obs);
+    const double* params[2] = {keyframes_[b.host].T_w_b.data(), keyframes_[b.target].T_w_b.data()};
+    Eigen::Matrix<double, kN, 1> r;
+    Eigen::Matrix<double, kN, 7, Eigen::RowMajor> Ja[2];
+    double* jac[2] = {Ja[0].data(), Ja[1].data()};
+    factor->Evaluate(params, r.data(), jac);
+    // Robust weight of the block (iteratively reweighted least squares).
+    double rho[3];
+    loss->Evaluate(r.squaredNorm(), rho);
+    const double w = rho[1];
+    const int idx[2] = {b.host, b.target};
+    Eigen::Matrix<double, kN, 6> J[2];
+    for (int i = 0; i < 2; ++i) J[i] = Ja[i] * PoseManifold::PlusJacobianAt(params[i]);
+    for (int i = 0; i < 2; ++i) {
+      g->segment<6>(6 * idx[i]) += w * J[i].transpose() * r;
+      for (int k = 0; k < 2; ++k) H->block<6, 6>(6 * idx[i], 6 * idx[k]) += w * J[i].transpose() * J[k];
+    }
+  }
+  if (prior_ != nullptr && prior_->rank() > 0) {
+    const int m = prior_->rank();
+    std::vector<const double*> params;
+    std::vector<int> idx;
+    for (int id : prior_->keyframe_ids()) {
+      for (int k = 0; k < n; ++k) {
+        if (keyframes_[k].id == id) {
+          params.push_back(keyframes_[k].T_w_b.data());
+          idx.push_back(k);
+        }
+      }
+    }
+    CHECK_EQ(params.size(), prior_->keyframe_ids().size());
+    const int blocks_of_prior = static_cast<int>(params.size());
+    std::vector<Eigen::Matrix<double, Eigen::Dynamic, 7, Eigen::RowMajor>> Ja(blocks_of_prior, Eigen::MatrixXd(m, 7));
+    std::vector<double*> jac;
+    for (auto& J : Ja) jac.push_back(J.data());
+    Eigen::VectorXd r(m);
+    prior_->Evaluate(params.data(), r.data(), jac.data());
+    for (int i = 0; i < blocks_of_prior; ++i) {
+      const Eigen::MatrixXd Ji = Ja[i] * PoseManifold::PlusJacobianAt(params[i]);
+      g->segment<6>(6 * idx[i]) += Ji.transpose() * r;
+      for (int k = 0; k < blocks_of_prior; ++k) {
+        const Eigen::MatrixXd Jk = Ja[k] * PoseManifold::PlusJacobianAt(params[k]);
+        H->block<6, 6>(6 * idx[i], 6 * idx[k]) += Ji.transpose() * Jk;
+      }
+    }
+  }
+}
+
+double WindowBA::Marginalize(int id) {
+  const auto start = std::chrono::steady_clock::now();
+  int m = -1;
+  for (int k = 0; k < static_cast<int>(keyframes_.size()); ++k)
+    if (keyframes_[k].id == id) m = k;
+  CHECK_GE(m, 0) << "keyframe " << id << " is not in the window";
+  // Every residual touching m, and the old prior (which the new one replaces).
+  Eigen::MatrixXd H;
+  Eigen::VectorXd g;
+  Linearize(m, &H, &g);
+  const int n = static_cast<int>(keyframes_.size());
+  // Reorder: kept keyframes first, then m.
+  std::vector<int> kept;
+  for (int k = 0; k < n; ++k)
+    if (k != m) kept.push_back(k);
+  const int r = 6 * static_cast<int>(kept.size());
+  Eigen::MatrixXd Hrr(r, r), Hrm(r, 6);
+  Eigen::VectorXd gr(r);
+  for (int a = 0; a < static_cast<int>(kept.size()); ++a) {
+    gr.segment<6>(6 * a) = g.segment<6>(6 * kept[a]);
+    Hrm.block<6, 6>(6 * a, 0) = H.block<6, 6>(6 * kept[a], 6 * m);
+    for (int b = 0; b < static_cast<int>(kept.size()); ++b)
+      Hrr.block<6, 6>(6 * a, 6 * b) = H.block<6, 6>(6 * kept[a], 6 * kept[b]);
+  }
+  const Eigen::Matrix<double, 6, 6> Hmm = H.block<6, 6>(6 * m, 6 * m);
+  const Vector6d gm = g.segment<6>(6 * m);
+  // H_mm^-1 through its eigen-decomposition (pseudo-inverse where unobserved).
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eigen(Hmm);
+  Eigen::Matrix<double, 6, 1> inv = Eigen::Matrix<double, 6, 1>::Zero();
+  const double largest = std::max(eigen.eigenvalues().maxCoeff(), 0.0);
+  for (int i = 0; i < 6; ++i)
+    if (eigen.eigenvalues()[i] > options_.relative_eigenvalue_threshold * largest) inv[i] = 1.0 / eigen.eigenvalues()[i];
+  const Eigen::Matrix<double, 6, 6> Hmm_inv = eigen.eigenvectors() * inv.asDiagonal() * eigen.eigenvectors().transpose();
+  const Eigen::MatrixXd H_star = Hrr - Hrm * Hmm_inv * Hrm.transpose();
+  const Eigen::VectorXd g_star = gr - Hrm * Hmm_inv * gm;
+  std::vector<int> ids;
+  std::vector<MarginalizationPrior::Pose> x0;
+  for (int k : kept) {
+    ids.push_back(keyframes_[k].id);
+    x0.push_back(keyframes_[k].T_w_b);
+  }
+  prior_ = MarginalizationPrior::FromInformation(H_star, g_star, ids, x0, options_.relative_eigenvalue_threshold);
+  keyframes_.erase(keyframes_.begin() + m);
+  for (auto it = brightness_.begin(); it != brightness_.end();) {
+    const auto& [host, target, camera] = it->first;
+    (void)camera;
+    it = (host == id || target == id) ? brightness_.erase(it) : std::next(it);
+  }
+  return Millis(start);
+}
+
+}  // namespace pdlvo

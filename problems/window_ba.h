@@ -1,0 +1,95 @@
+#pragma once
+// Sliding-window bundle adjustment over keyframe body poses with same-camera
+// photometric residuals (paper Eq. 6-8) and a marginalisation prior
+// (DESIGN.md 4.4).
+//
+// Residuals: for every ordered pair (s, l), s != l, every point hosted in
+// keyframe s camera j that projects into keyframe l camera j (inside, in
+// front, not an outlier, not saturated) adds a BA factor over (T_w_bs, T_w_bl).
+// Brightness (a, b) per (s, l, j) is re-estimated between solves.
+//
+// Gauge: the oldest keyframe of the window is held constant. Photometric
+// residuals and the priors made from them constrain only relative poses (H
+// keeps a 6-DoF null space, which the prior keeps too), so something must fix
+// the gauge; holding the oldest keyframe is exact for that null space and
+// keeps the trajectory anchored where it already is.
+#include <Eigen/Core>
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/depth_point.h"
+#include "core/image_pyramid.h"
+#include "core/rig.h"
+#include "factors/marginalization_prior.h"
+#include "problems/brightness.h"
+
+namespace pdlvo {
+
+struct WindowKeyframe {
+  int id = 0;
+  Eigen::Matrix<double, 7, 1> T_w_b;  // pose storage [t, q], the optimised block
+  std::vector<ImagePyramid> pyramids;  // per camera
+  std::vector<DepthPoint> points;      // hosted here, with LiDAR depth
+};
+
+struct WindowBAOptions {
+  std::string loss = "huber";
+  double loss_scale = 9.0;
+  int max_levels = 3;           // coarse to fine from this level down to 0
+  int iterations_per_level = 10;
+  int reselections = 2;
+  double outlier_rms = 30.0;
+  double saturation = 250.0;
+  double relative_eigenvalue_threshold = 1e-8;  // of the marginalisation prior
+};
+
+struct WindowBAStats {
+  double initial_cost = 0.0, final_cost = 0.0;
+  int iterations = 0;
+  int residuals = 0;
+  double build_ms = 0.0, solve_ms = 0.0;
+  std::map<std::pair<int, int>, int> pair_residuals;  // (host id, target id) -> blocks, finest level
+};
+
+class WindowBA {
+ public:
+  WindowBA(const Rig& rig, const WindowBAOptions& options);
+
+  void AddKeyframe(WindowKeyframe keyframe);
+  const std::vector<WindowKeyframe>& keyframes() const { return keyframes_; }
+  WindowKeyframe* keyframe(int id);
+  const MarginalizationPrior* prior() const { return prior_.get(); }
+
+  WindowBAStats Optimize();
+
+  // Linearises every residual touching keyframe `id` and the prior at the
+  // current estimate (robust weights included), Schur-complements `id` out,
+  // replaces the prior, and removes the keyframe and its points.
+  // Returns the time it took (ms).
+  double Marginalize(int id);
+
+  // The Gauss-Newton system (H, g in tangent coordinates of every window
+  // keyframe, in window order) of all current residuals and the prior at the
+  // current estimate, with the residual selection of the finest level. For
+  // tests of the prior.
+  void Linearize(Eigen::MatrixXd* H, Eigen::VectorXd* g) const { Linearize(-1, H, g); }
+
+ private:
+  // As above; with touching >= 0 (a window index) only the residuals that
+  // touch that keyframe, plus the prior.
+  void Linearize(int touching, Eigen::MatrixXd* H, Eigen::VectorXd* g) const;
+
+  struct Block;  // a selected residual
+
+  Rig rig_;
+  WindowBAOptions options_;
+  std::vector<WindowKeyframe> keyframes_;
+  std::unique_ptr<MarginalizationPrior> prior_;
+  // Brightness per (host id, target id, camera).
+  std::map<std::tuple<int, int, int>, Brightness> brightness_;
+};
+
+}  // namespace pdlvo

@@ -1,0 +1,135 @@
+#include "problems/window_ba.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "core/sequence.h"
+#include "odometry/frontend/lidar_projection.h"
+#include "odometry/frontend/point_selector.h"
+#include "synthetic/synthesizer.h"
+#include "testing/random_pose.h"
+#include "testing/temp_dir.h"
+
+namespace pdlvo {
+namespace {
+
+struct Window {
+  Window() {
+    synthetic::SynthesisOptions options;
+    options.frames = 11;
+    options.scale = 0.5;
+    synthetic::SynthesizeSequence(synthetic::ReadScenarioYaml(PDLVO_DATA_DIR "/scenarios/campus_day.yaml"),
+                                  dir.File("seq"), options);
+    reader = std::make_unique<SequenceReader>(dir.File("seq"));
+  }
+  // Keyframes at frames 0, 2, ..., 10 with ground truth perturbed (the first exact).
+  WindowBA Make(double rot_deg, double trans_m, unsigned seed, const WindowBAOptions& options = {}) const {
+    WindowBA ba(reader->rig(), options);
+    std::mt19937 rng(seed);
+    for (int i = 0; i <= 10; i += 2) {
+      const Frame f = reader->ReadFrame(i);
+      WindowKeyframe k;
+      k.id = i;
+      Eigen::Isometry3d T = (*reader->ground_truth())[i].T_w_b;
+      if (i > 0) {
+        T = T * MakeIsometry(SO3ExpQuaternion(rot_deg * M_PI / 180 * testing::RandomVector3(rng, 1.0).normalized()),
+                             trans_m * testing::RandomVector3(rng, 1.0).normalized());
+      }
+      k.T_w_b = PoseToVector(T);
+      k.pyramids = BuildPyramids(f.images, {});
+      SelectionOptions selection;
+      selection.target_total = 1000;
+      k.points = SelectPoints(f.images, reader->rig(), ProjectScan(f.scan, reader->rig(), {}), selection);
+      ba.AddKeyframe(std::move(k));
+    }
+    return ba;
+  }
+  testing::TempDir dir;
+  std::unique_ptr<SequenceReader> reader;
+};
+
+const Window& TheWindow() {
+  static const Window window;
+  return window;
+}
+
+double Worst(const WindowBA& ba, const SequenceReader& reader, double* worst_rot_deg) {
+  double worst = 0.0;
+  *worst_rot_deg = 0.0;
+  const auto& gt = *reader.ground_truth();
+  const Eigen::Isometry3d first = PoseFromArray(ba.keyframes().front().T_w_b.data());
+  for (const WindowKeyframe& k : ba.keyframes()) {
+    // Relative to the first keyframe, as the gauge defines it.
+    const Eigen::Isometry3d est = first.inverse() * PoseFromArray(k.T_w_b.data());
+    const Eigen::Isometry3d truth = gt[ba.keyframes().front().id].T_w_b.inverse() * gt[k.id].T_w_b;
+    const Eigen::Isometry3d d = truth.inverse() * est;
+    worst = std::max(worst, d.translation().norm());
+    *worst_rot_deg = std::max(*worst_rot_deg, SO3Log(Eigen::Matrix3d(d.linear())).norm() * 180 / M_PI);
+  }
+  return worst;
+}
+
+TEST(WindowBA, ConvergesFromNoiseAndKeepsTheGauge) {
+  const Window& w = TheWindow();
+  WindowBA ba = w.Make(1.0, 0.1, 3);
+  const auto first_before = ba.keyframes().front().T_w_b;
+  double rot_before, rot_after;
+  const double before = Worst(ba, *w.reader, &rot_before);
+  const WindowBAStats stats = ba.Optimize();
+  const double after = Worst(ba, *w.reader, &rot_after);
+  std::printf("window BA: worst error %.4f m %.3f deg -> %.4f m %.4f deg, cost %.0f -> %.0f, %d iterations, "
+              "%d blocks, build %.1f ms, solve %.1f ms\n",
+              before, rot_before, after, rot_after, stats.initial_cost, stats.final_cost, stats.iterations,
+              stats.residuals, stats.build_ms, stats.solve_ms);
+  EXPECT_LT(after, 0.01);
+  EXPECT_LT(rot_after, 0.05);
+  EXPECT_EQ(ba.keyframes().front().T_w_b, first_before);  // the gauge: the oldest keyframe did not move
+  EXPECT_GT(stats.pair_residuals.size(), 10u);
+}
+
+// Gauss-Newton step of H dx = -g with the oldest keyframe (the gauge) fixed.
+Eigen::VectorXd Step(const Eigen::MatrixXd& H, const Eigen::VectorXd& g) {
+  const int n = static_cast<int>(g.size()) - 6;
+  return -H.bottomRightCorner(n, n).ldlt().solve(g.tail(n));
+}
+
+TEST(WindowBA, MarginalizationPriorIsExact) {
+  const Window& w = TheWindow();
+  WindowBA ba = w.Make(0.3, 0.03, 5);
+  ba.Optimize();
+  // Move away from the optimum a little so the gradient is not ~0.
+  for (int i = 1; i < static_cast<int>(ba.keyframes().size()); ++i) {
+    WindowKeyframe* k = ba.keyframe(ba.keyframes()[i].id);
+    k->T_w_b.head<3>() += Eigen::Vector3d(0.004, -0.003, 0.002) * i;
+  }
+  Eigen::MatrixXd H_full, H_after;
+  Eigen::VectorXd g_full, g_after;
+  ba.Linearize(&H_full, &g_full);
+  const int m = 2;  // the third keyframe of six
+  ba.Marginalize(ba.keyframes()[m].id);
+  ASSERT_NE(ba.prior(), nullptr);
+  EXPECT_EQ(ba.keyframes().size(), 5u);
+  ba.Linearize(&H_after, &g_after);
+  // The full step, restricted to the kept keyframes, equals the step of the
+  // remaining residuals plus the prior.
+  const Eigen::VectorXd full = Step(H_full, g_full);
+  Eigen::VectorXd full_kept(full.size() - 6);
+  full_kept << full.head(6 * (m - 1)), full.tail(full.size() - 6 * m);
+  const Eigen::VectorXd after = Step(H_after, g_after);
+  EXPECT_LT((after - full_kept).norm(), 1e-6 * full_kept.norm()) << "full " << full_kept.transpose() << "\nafter "
+                                                                  << after.transpose();
+  // Again, now folding the first prior into the second.
+  const Eigen::VectorXd step_with_prior = Step(H_after, g_after);
+  const int m2 = 1;
+  ba.Marginalize(ba.keyframes()[m2].id);
+  Eigen::MatrixXd H_second;
+  Eigen::VectorXd g_second;
+  ba.Linearize(&H_second, &g_second);
+  Eigen::VectorXd expected(step_with_prior.size() - 6);
+  expected << step_with_prior.head(6 * (m2 - 1)), step_with_prior.tail(step_with_prior.size() - 6 * m2);
+  EXPECT_LT((Step(H_second, g_second) - expected).norm(), 1e-6 * expected.norm());
+}
+
+}  // namespace
+}  // namespace pdlvo
