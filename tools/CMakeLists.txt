@@ -15,3 +15,6 @@ target_link_libraries(pdlvo_associate PRIVATE pdlvo_tool_common pdlvo_odometry)
 
 add_executable(pdlvo_track pdlvo_track.cc)
 target_link_libraries(pdlvo_track PRIVATE pdlvo_tool_common pdlvo_odometry pdlvo_problems)
+
+add_executable(pdlvo_ba pdlvo_ba.cc)
+target_link_libraries(pdlvo_ba PRIVATE pdlvo_tool_common pdlvo_odometry pdlvo_problems)

@@ -41,6 +41,12 @@ class JsonObjectWriter {
   }
   // Already-formatted JSON (e.g. a nested array of numbers).
   void AddRaw(const std::string& key, const std::string& json) { members_.emplace_back(key, json); }
+  // A nested object.
+  void AddObject(const std::string& key, const JsonObjectWriter& object) {
+    std::string item = object.ToString();
+    item.pop_back();  // the trailing newline
+    members_.emplace_back(key, item);
+  }
   // A list of objects, for nested results.
   void AddObjectArray(const std::string& key, const std::vector<JsonObjectWriter>& objects) {
     std::string text = "[";
