@@ -20,6 +20,11 @@ DEFINE_int32(frame, 0, "Frame number (0-based row of frames.csv).");
 DEFINE_string(rig, "", "Use this rig.yaml instead of the sequence's.");
 DEFINE_string(deskew, "none", "'none', or 'groundtruth': deskew the scan with the velocity of groundtruth.tum.");
 DEFINE_int32(points, 2000, "Points to select for the whole rig.");
+DEFINE_double(max_spread, 0.05, "Reject a candidate when its LiDAR neighbours' depths spread by more than this "
+                                "fraction ((max - min) / min).");
+DEFINE_double(neighbour_radius, 4.0, "Radius (pixels) of the LiDAR neighbourhood of a candidate.");
+DEFINE_double(occlusion_ratio, 0.1, "Drop a projection when one within --occlusion_radius is nearer by this fraction.");
+DEFINE_double(occlusion_radius, 1.0, "Radius (pixels) of the occlusion test.");
 DEFINE_string(json, "", "Write the results as JSON to this file.");
 DEFINE_string(overlay, "", "Write a PNG of all camera images with the selected points coloured by depth.");
 
@@ -82,9 +87,14 @@ int main(int argc, char** argv) {
     pdlvo::LidarScan scan = frame.scan;
     if (FLAGS_deskew == "groundtruth") scan = pdlvo::DeskewScan(scan, GroundTruthTwist(reader, FLAGS_frame));
     if (scan.size() == 0) std::cerr << "pdlvo_associate: warning: the scan is empty\n";
-    const auto projections = pdlvo::ProjectScan(scan, rig, pdlvo::ProjectionOptions());
+    pdlvo::ProjectionOptions projection;
+    projection.occlusion_ratio = FLAGS_occlusion_ratio;
+    projection.occlusion_radius_px = FLAGS_occlusion_radius;
+    const auto projections = pdlvo::ProjectScan(scan, rig, projection);
     pdlvo::SelectionOptions selection;
     selection.target_total = FLAGS_points;
+    selection.max_relative_spread = FLAGS_max_spread;
+    selection.neighbour_radius_px = FLAGS_neighbour_radius;
     pdlvo::SelectionStats stats;
     const auto points = pdlvo::SelectPoints(frame.images, rig, projections, selection, &stats);
 

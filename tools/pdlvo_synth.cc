@@ -17,11 +17,14 @@ DEFINE_int32(seed, -1, "Seed of world, motion, noise (default: the scenario's)."
 DEFINE_double(scale, 1.0, "Image scale in (0, 1]: shrinks images and intrinsics (0.5 for quick tests).");
 DEFINE_bool(write_depth, false, "Also write ground-truth depth: depth/cam<i>/<index>.png, 16-bit, millimetres, 0 = sky.");
 DEFINE_int32(num_threads, 2, "Rendering threads (the output does not depend on it).");
+DEFINE_string(format, "pdlvo", "Output layout: 'pdlvo' (DESIGN.md 5.1) or 'nclt' (the NCLT dataset layout, session =\n"
+                               "scenario name; see src/synthetic/nclt_writer.h for its conventions).");
 
 int main(int argc, char** argv) {
   pdlvo::tools::ParseFlags(
       &argc, &argv,
       "pdlvo_synth --scenario=data/scenarios/NAME.yaml --out=DIR [--frames=N] [--seed=S] [--scale=F] [--write_depth]\n"
+      "            [--format=pdlvo|nclt]\n"
       "Renders a synthetic sequence in the pdlvo format: images of every rig camera, LiDAR sweeps,\n"
       "groundtruth.tum (T_w_body, w = body frame of the first frame) and meta.yaml. Same seed and flags\n"
       "give identical files. Progress goes to stderr.",
@@ -36,6 +39,11 @@ int main(int argc, char** argv) {
       scenario.motion.seed = scenario.seed;
     }
     pdlvo::synthetic::SynthesisOptions options;
+    if (FLAGS_format == "nclt") {
+      options.format = pdlvo::synthetic::SynthesisOptions::Format::kNclt;
+    } else if (FLAGS_format != "pdlvo") {
+      throw pdlvo::InputError("--format must be pdlvo or nclt, not '" + FLAGS_format + "'");
+    }
     options.frames = FLAGS_frames;
     options.scale = FLAGS_scale;
     options.write_depth = FLAGS_write_depth;

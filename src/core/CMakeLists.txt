@@ -13,6 +13,7 @@ add_library(pdlvo_core
   trajectory_association.cc
   umeyama.cc
   trajectory_metrics.cc
+  ssc_pose.cc
 )
 target_include_directories(pdlvo_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(pdlvo_core

@@ -9,6 +9,7 @@
 #include "core/trajectory_io.h"
 #include "synthetic/camera_simulator.h"
 #include "synthetic/lidar_simulator.h"
+#include "synthetic/nclt_writer.h"
 #include "synthetic/world.h"
 
 namespace fs = std::filesystem;
@@ -69,8 +70,16 @@ void SynthesizeSequence(const Scenario& scenario, const std::string& out_dir, co
   const World world = BuildWorld(scenario.world, trajectory.Path(0.5));
   const Scene& scene = *world.scene;
 
-  SequenceWriter writer(out_dir, rig);
-  TumTrajectoryWriter ground_truth((fs::path(out_dir) / "groundtruth.tum").string());
+  const bool nclt = options.format == SynthesisOptions::Format::kNclt;
+  std::unique_ptr<SequenceWriter> writer;
+  std::unique_ptr<TumTrajectoryWriter> ground_truth;
+  std::unique_ptr<NcltWriter> nclt_writer;
+  if (nclt) {
+    nclt_writer = std::make_unique<NcltWriter>(out_dir, rig, scenario.name);
+  } else {
+    writer = std::make_unique<SequenceWriter>(out_dir, rig);
+    ground_truth = std::make_unique<TumTrajectoryWriter>((fs::path(out_dir) / "groundtruth.tum").string());
+  }
   WriteMeta(scenario, options, frames, (fs::path(out_dir) / "meta.yaml").string());
   if (options.write_depth) {
     for (int c = 0; c < rig.num_cameras(); ++c) fs::create_directories(fs::path(out_dir) / "depth" / ("cam" + std::to_string(c)));
@@ -120,8 +129,13 @@ void SynthesizeSequence(const Scenario& scenario, const std::string& out_dir, co
     // Without motion distortion the sweep is as if taken at one instant:
     // per-point times would invite a deskew that has nothing to correct.
     if (!scenario.lidar_sweep.motion_distortion) frame.scan.time.clear();
-    writer.WriteFrame(frame);
-    ground_truth.Append(StampedPose{t, T_w_scene * trajectory.T_scene_body(t)});
+    const Eigen::Isometry3d T_w_body = T_w_scene * trajectory.T_scene_body(t);
+    if (nclt) {
+      nclt_writer->WriteFrame(frame, T_w_body);
+    } else {
+      writer->WriteFrame(frame);
+      ground_truth->Append(StampedPose{t, T_w_body});
+    }
     if (options.progress) options.progress(k + 1, frames);
   }
 }

@@ -12,6 +12,8 @@
 namespace pdlvo::synthetic {
 
 struct SynthesisOptions {
+  enum class Format { kPdlvo, kNclt };
+  Format format = Format::kPdlvo;  // kNclt: the NCLT layout (nclt_writer.h), session = scenario name
   int frames = -1;      // < 0: the scenario's
   double scale = 1.0;   // shrinks images and intrinsics
   bool write_depth = false;

@@ -71,6 +71,25 @@ TEST(Frontend, SelectedDepthsAreAccurateOnCampusAndIndoor) {
   }
 }
 
+// Pooled relative depth errors of all projections of a scan (not only the
+// selected points: at quarter size few are selected).
+void ProjectionErrors(const Rendered& r, int frame, const LidarScan& scan, double* median, double* outliers) {
+  std::vector<double> errors;
+  const auto projections = ProjectScan(scan, r.reader->rig(), {});
+  for (int c = 0; c < r.reader->rig().num_cameras(); ++c) {
+    const cv::Mat depth = Depth(r, c, frame);
+    for (const LidarProjection& p : projections[c]) {
+      const double gt = GroundTruthDepthAt(depth, p.pixel);
+      if (gt > 0.0) errors.push_back(std::abs(p.depth - gt) / gt);
+    }
+  }
+  ASSERT_GT(errors.size(), 10000u);
+  std::sort(errors.begin(), errors.end());
+  *median = errors[errors.size() / 2];
+  *outliers = std::count_if(errors.begin(), errors.end(), [](double e) { return e > 0.05; }) /
+              static_cast<double>(errors.size());
+}
+
 TEST(Frontend, DeskewLowersTheDepthErrorAtCarSpeed) {
   const synthetic::Scenario scenario = synthetic::ReadScenarioYaml(kScenarios + "/car_speed.yaml");
   ASSERT_TRUE(scenario.lidar_sweep.motion_distortion);
@@ -83,10 +102,9 @@ TEST(Frontend, DeskewLowersTheDepthErrorAtCarSpeed) {
   const Vector6d twist =
       SE3Log((gt[frame - 1].T_w_b * T_bl).inverse() * (gt[frame + 1].T_w_b * T_bl)) / (gt[frame + 1].t - gt[frame - 1].t);
   double raw_median, raw_outliers, fixed_median, fixed_outliers;
-  int n1, n2;
-  Errors(r, frame, f.scan, &raw_median, &raw_outliers, &n1);
-  Errors(r, frame, DeskewScan(f.scan, twist), &fixed_median, &fixed_outliers, &n2);
-  std::printf("car_speed frame %d: raw median %.4f outliers %.4f; deskewed median %.4f outliers %.4f\n", frame,
+  ProjectionErrors(r, frame, f.scan, &raw_median, &raw_outliers);
+  ProjectionErrors(r, frame, DeskewScan(f.scan, twist), &fixed_median, &fixed_outliers);
+  std::printf("car_speed frame %d, all projections: raw median %.4f outliers %.4f; deskewed median %.4f outliers %.4f\n", frame,
               raw_median, raw_outliers, fixed_median, fixed_outliers);
   EXPECT_LT(fixed_median, 0.7 * raw_median);
   EXPECT_LT(fixed_outliers, raw_outliers);
@@ -153,7 +171,7 @@ TEST(Frontend, NearSurfaceWinsBehindAPole) {
   for (double y = -4; y <= 4; y += 0.05)
     for (double z = -1; z <= 1; z += 0.1) add(10.0, y, z);
   for (double y = -0.1; y <= 0.1; y += 0.02)
-    for (double z = -1; z <= 1; z += 0.1) add(3.0, y, z);
+    for (double z = -1; z <= 1; z += 0.02) add(3.0, y, z);  // dense: a pixel-scale z-buffer
   const Rig rig = OneCameraRig();
   const auto projections = ProjectScan(scan, rig, {});
   int pole = 0;

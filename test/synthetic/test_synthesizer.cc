@@ -60,6 +60,31 @@ TEST(Synthesizer, EveryScenarioParsesAndRendersTwoFramesAtQuarterScale) {
   EXPECT_GE(count, 7);
 }
 
+TEST(Synthesizer, WritesTheNcltLayoutDeterministically) {
+  const Scenario scenario = Load("campus_day");
+  testing::TempDir dir;
+  SynthesisOptions options;
+  options.frames = 2;
+  options.scale = 0.25;
+  options.format = SynthesisOptions::Format::kNclt;
+  SynthesizeSequence(scenario, dir.File("a"), options);
+  SynthesizeSequence(scenario, dir.File("b"), options);
+  const fs::path session = fs::path(dir.File("a")) / scenario.name;
+  int tiffs = 0, scans = 0;
+  for (int k = 1; k <= 5; ++k)
+    for (const auto& e : fs::directory_iterator(session / "lb3" / ("Cam" + std::to_string(k)))) tiffs += e.path().extension() == ".tiff";
+  for (const auto& e : fs::directory_iterator(session / "velodyne_sync")) scans += e.path().extension() == ".bin";
+  EXPECT_EQ(tiffs, 10);
+  EXPECT_EQ(scans, 2);
+  EXPECT_TRUE(fs::exists(session / ("groundtruth_" + scenario.name + ".csv")));
+  EXPECT_TRUE(fs::exists(fs::path(dir.File("a")) / "cam_params" / "K_cam1.csv"));
+  for (const auto& entry : fs::recursive_directory_iterator(dir.File("a"))) {
+    if (!entry.is_regular_file() || entry.path().extension() == ".txt") continue;  // skip the large identity maps
+    const fs::path other = fs::path(dir.File("b")) / fs::relative(entry.path(), dir.File("a"));
+    EXPECT_EQ(ReadBytes(entry.path()), ReadBytes(other)) << entry.path();
+  }
+}
+
 TEST(Synthesizer, SameSeedGivesIdenticalFilesWhateverTheThreads) {
   const Scenario scenario = Load("campus_day");
   testing::TempDir dir;

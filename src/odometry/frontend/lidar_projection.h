@@ -19,11 +19,14 @@ struct LidarProjection {
 struct ProjectionOptions {
   double min_depth_m = 0.5;
   double max_depth_m = 80.0;
-  // Occlusion test: a projection is dropped when another one within
-  // occlusion_radius_px is nearer by more than occlusion_ratio (it belongs to
-  // a surface behind, seen by the LiDAR past an edge the camera cannot see
-  // past). The z-buffer of one pixel is the radius-0 case.
-  double occlusion_radius_px = 3.0;
+  // Occlusion test, a z-buffer of about a pixel: a projection is dropped
+  // when another one within occlusion_radius_px is nearer by more than
+  // occlusion_ratio (it belongs to a surface behind). Measured on the
+  // scenarios (README): radius 1 px gives 0.12% outliers on campus_day and
+  // 0.11% on front_textureless, radius 3 px 0.40% and 1.08% (a wide test
+  // removes the background neighbours that reveal a depth edge to the
+  // selection's consistency test).
+  double occlusion_radius_px = 1.0;
   double occlusion_ratio = 0.1;
 };
 

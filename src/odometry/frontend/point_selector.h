@@ -25,7 +25,9 @@ struct SelectionOptions {
   int block_size = 32;                // pixels, for the median
   double neighbour_radius_px = 4.0;   // LiDAR neighbours that must agree on the depth
   int min_neighbours = 2;
-  double max_relative_spread = 0.05;  // (max - min) / min depth of the neighbourhood
+  // (max - min) / min depth of the neighbourhood. Measured (README): 0.02
+  // keeps a tenth of the points, 0.2 lets 3.6% outliers through on campus_day.
+  double max_relative_spread = 0.05;
   int border_px = 4;                  // keep the pattern inside the image
   double saturation = 250.0;          // pattern pixels at or above this are unusable
 };
