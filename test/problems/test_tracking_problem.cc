@@ -89,14 +89,24 @@ TEST(TrackingProblem, ConvergesFromPerturbedGroundTruth) {
   for (int k = 0; k + 1 < 12; k += 2) {
     tracker.SetKeyframe(seq.pyramids[k], seq.points[k]);
     const Eigen::Isometry3d truth = seq.GroundTruth(k, k + 1);
+    // The optimum of this pair: where tracking from the truth ends.
+    const Eigen::Isometry3d optimum = tracker.Track(seq.pyramids[k + 1], truth).T_cur_kf;
     for (int i = 0; i < 4; ++i) {
       const Eigen::Isometry3d delta = MakeIsometry(
           SO3ExpQuaternion(angle(rng) * M_PI / 180.0 * testing::RandomVector3(rng, 1.0).normalized()),
           length(rng) * testing::RandomVector3(rng, 1.0).normalized());
       const TrackingResult r = tracker.Track(seq.pyramids[k + 1], truth * delta);
       const Errors e = ErrorOf(r.T_cur_kf, truth);
+      const Errors to_optimum = ErrorOf(r.T_cur_kf, optimum);
       ++trials;
-      if (r.success && e.trans_m < 0.01 && e.rot_deg < 0.05) ++converged;
+      // Converged: the optimum reached (2 mm, 0.01 degrees), and it is accurate (1 cm, 0.1 degrees).
+      if (r.success && to_optimum.trans_m < 0.002 && to_optimum.rot_deg < 0.01 && e.trans_m < 0.01 && e.rot_deg < 0.1) {
+        ++converged;
+      } else {
+        std::printf("  not converged: keyframe %d, start %.2f deg %.3f m -> %.4f m %.4f deg (%s)\n", k,
+                    SO3Log(Eigen::Matrix3d(delta.linear())).norm() * 180 / M_PI, delta.translation().norm(), e.trans_m,
+                    e.rot_deg, r.success ? "success" : r.failure.c_str());
+      }
     }
   }
   std::printf("converged from up to 5 deg / 0.3 m: %d of %d\n", converged, trials);
