@@ -237,13 +237,18 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
       stats.iterations += static_cast<int>(summary.iterations.size()) - 1;
       // RMSE per pattern pixel over the blocks at the solution.
       double sq = 0.0;
+      int inliers = 0;
       const Eigen::Isometry3d T_new = PoseFromArray(x.data());
       for (std::size_t i = 0; i < blocks.size(); ++i) {
         double r[N];
         blocks[i].Residuals(Eigen::Vector3d(T_new * hosts[i]->p_bk), r);
-        for (int m = 0; m < N; ++m) sq += r[m] * r[m];
+        double block_sq = 0.0;
+        for (int m = 0; m < N; ++m) block_sq += r[m] * r[m];
+        sq += block_sq;
+        inliers += block_sq <= N * 4.0 * options_.loss_scale * options_.loss_scale;
       }
       stats.rmse = std::sqrt(sq / (N * blocks.size()));
+      result.inlier_fraction = static_cast<double>(inliers) / blocks.size();
       result.pair_residuals = Eigen::MatrixXi::Zero(n, n);
       for (std::size_t i = 0; i < blocks.size(); ++i) ++result.pair_residuals(hosts[i]->camera, targets[i]);
     }
@@ -260,6 +265,8 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
     result.failure = "too few residuals (" + std::to_string(finest.residuals) + ")";
   } else if (!(finest.rmse <= options_.max_rmse)) {
     result.failure = "RMSE too high (" + std::to_string(finest.rmse) + ")";
+  } else if (result.inlier_fraction < options_.min_inlier_fraction) {
+    result.failure = "too few inliers (" + std::to_string(result.inlier_fraction) + ")";
   } else {
     result.success = true;
   }

@@ -38,6 +38,12 @@ struct TrackingOptions {
   double saturation = 250.0;         // blocks with a target pattern pixel at or above this are left out
   double max_rmse = 20.0;            // verdict: failure above this final RMSE
   int min_residuals = 60;            // verdict: failure with fewer blocks
+  // Verdict: failure when fewer than this fraction of the finest level's
+  // blocks end with a per-pixel RMS below 2 x loss_scale (a wrong minimum
+  // leaves many blocks far off while the RMSE may still look moderate).
+  // Measured: wrong minima ended at 55-62%, good tracks at 69-93% (a 1 m
+  // gap on campus_day at 69%).
+  double min_inlier_fraction = 0.65;
   bool analytic = true;              // analytic (fast) or automatic (reference) derivatives
 };
 
@@ -55,6 +61,7 @@ struct TrackingResult {
   Eigen::Isometry3d T_cur_kf = Eigen::Isometry3d::Identity();
   double rmse = 0.0;    // per pattern pixel, at the finest level
   int residuals = 0;    // blocks at the finest level
+  double inlier_fraction = 0.0;  // of those blocks, per-pixel RMS below 2 x loss_scale
   int iterations = 0;
   double time_ms = 0.0;
   int guess = 0;        // which initial guess won

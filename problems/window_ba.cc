@@ -68,10 +68,13 @@ static LevelImages MakeLevelImages(const std::vector<WindowKeyframe>& keyframes,
 
 namespace {
 
-// Selection shared by Optimize and Linearize.
+// Selection shared by Optimize and Linearize; with touching >= 0 only the
+// blocks whose host or target is that keyframe (at level 0 a block's
+// selection does not depend on the others, so this is a subset of the full one).
 template <typename BlockT, typename BrightnessMap>
 std::vector<BlockT> Select(const Rig& rig, const std::vector<WindowKeyframe>& keyframes, const LevelImages& images,
-                           int level, const WindowBAOptions& options, BrightnessMap* brightness, bool update_brightness) {
+                           int level, const WindowBAOptions& options, BrightnessMap* brightness, bool update_brightness,
+                           int touching = -1) {
   const auto pattern = DsoPattern8();
   std::vector<BlockT> blocks;
   std::vector<double> rms;
@@ -96,6 +99,7 @@ std::vector<BlockT> Select(const Rig& rig, const std::vector<WindowKeyframe>& ke
       const Eigen::Vector3d p_w = T_w_b[s] * (cam.T_cam_body.inverse() * cam.intrinsics.Unproject(dp.pixel, dp.depth));
       for (int l = 0; l < static_cast<int>(keyframes.size()); ++l) {
         if (l == s || !images.available[l][j]) continue;
+        if (touching >= 0 && s != touching && l != touching) continue;
         const Eigen::Vector3d p_bl = T_w_b[l].inverse() * p_w;
         const Eigen::Vector3d p_cl = cam.T_cam_body * p_bl;
         if (p_cl.z() < kMinDepth) continue;
@@ -243,10 +247,9 @@ void WindowBA::Linearize(int touching, Eigen::MatrixXd* H, Eigen::VectorXd* g) c
   g->setZero(6 * n);
   const LevelImages images = MakeLevelImages(keyframes_, rig_.num_cameras(), 0);
   auto brightness = brightness_;
-  const std::vector<Block> blocks = Select<Block>(rig_, keyframes_, images, 0, options_, &brightness, false);
+  const std::vector<Block> blocks = Select<Block>(rig_, keyframes_, images, 0, options_, &brightness, false, touching);
   const std::unique_ptr<ceres::LossFunction> loss = MakeLoss(options_.loss, options_.loss_scale, kN);
   for (const Block& b : blocks) {
-    if (touching >= 0 && b.host != touching && b.target != touching) continue;
     const auto factor = MakeBAFactor<kN>(b.obs);
     const double* params[2] = {keyframes_[b.host].T_w_b.data(), keyframes_[b.target].T_w_b.data()};
     Eigen::Matrix<double, kN, 1> r;

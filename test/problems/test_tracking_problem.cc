@@ -218,6 +218,18 @@ TEST(TrackingProblem, PanoramaSurvivesABlindedFrontCamera) {
   }
   std::printf("front camera blinded: all cameras ok %d/%d, front camera alone ok %d/%d\n", all_ok, trials, front_ok,
               trials);
+  // Gap 2 from identity falls into wrong minima here (parked cars with
+  // horizontally smeared paint alongside): the verdict must say so.
+  int false_successes = 0, failures = 0;
+  for (int k = 0; k + 2 < 8; ++k) {
+    ta.SetKeyframe(pyramids[k], points[k]);
+    const TrackingResult r = ta.Track(pyramids[k + 2], Eigen::Isometry3d::Identity());
+    const Errors e = ErrorOf(r.T_cur_kf, gt[k + 2].T_w_b.inverse() * gt[k].T_w_b);
+    false_successes += r.success && (e.trans_m > 0.05 || e.rot_deg > 0.5);
+    failures += !r.success;
+  }
+  std::printf("gap 2 from identity: %d failures reported, %d false successes\n", failures, false_successes);
+  EXPECT_EQ(false_successes, 0);
   EXPECT_EQ(all_ok, trials);
   EXPECT_LE(front_ok, trials / 2);
 }
