@@ -5,3 +5,7 @@ target_link_libraries(pdlvo_bench_factors PRIVATE pdlvo_factors benchmark::bench
 add_executable(pdlvo_bench_tracking bench_tracking.cc)
 target_link_libraries(pdlvo_bench_tracking PRIVATE pdlvo_problems pdlvo_odometry pdlvo_synthetic benchmark::benchmark)
 target_compile_definitions(pdlvo_bench_tracking PRIVATE PDLVO_DATA_DIR="${PDLVO_DATA_DIR}")
+
+add_executable(pdlvo_bench_ba bench_ba.cc)
+target_link_libraries(pdlvo_bench_ba PRIVATE pdlvo_problems pdlvo_odometry pdlvo_synthetic benchmark::benchmark)
+target_compile_definitions(pdlvo_bench_ba PRIVATE PDLVO_DATA_DIR="${PDLVO_DATA_DIR}")
