@@ -18,3 +18,7 @@ target_link_libraries(pdlvo_track PRIVATE pdlvo_tool_common pdlvo_odometry pdlvo
 
 add_executable(pdlvo_ba pdlvo_ba.cc)
 target_link_libraries(pdlvo_ba PRIVATE pdlvo_tool_common pdlvo_odometry pdlvo_problems)
+
+add_executable(pdlvo_run pdlvo_run.cc)
+target_link_libraries(pdlvo_run PRIVATE pdlvo_tool_common pdlvo_odometry pdlvo_synthetic)
+target_compile_definitions(pdlvo_run PRIVATE PDLVO_DATA_DIR="${PDLVO_DATA_DIR}")

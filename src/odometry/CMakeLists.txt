@@ -2,6 +2,7 @@ add_library(pdlvo_odometry
   frontend/lidar_projection.cc
   frontend/point_selector.cc
   frontend/depth_evaluation.cc
+  odometry.cc
 )
 target_include_directories(pdlvo_odometry PUBLIC ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(pdlvo_odometry PUBLIC pdlvo_core)
+target_link_libraries(pdlvo_odometry PUBLIC pdlvo_problems pdlvo_core)

@@ -1,0 +1,111 @@
+#include "odometry/odometry.h"
+
+#include <chrono>
+#include <cmath>
+
+namespace pdlvo {
+namespace {
+
+double Millis(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since).count();
+}
+
+double AngleDeg(const Eigen::Isometry3d& T) { return SO3Log(Eigen::Matrix3d(T.linear())).norm() * 180.0 / M_PI; }
+
+}  // namespace
+
+Odometry::Odometry(const Rig& rig, const OdometryOptions& options)
+    : rig_(rig), options_(options), tracker_(rig, options.tracking), window_(rig, options.ba) {}
+
+void Odometry::MakeKeyframe(const Frame& frame, const std::vector<ImagePyramid>& pyramids,
+                            const Eigen::Isometry3d& T_w_b, bool restart_window, FrameResult* result) {
+  const auto start = std::chrono::steady_clock::now();
+  const auto projections = ProjectScan(frame.scan, rig_, options_.projection);
+  const std::vector<DepthPoint> points = SelectPoints(frame.images, rig_, projections, options_.selection);
+  result->frontend_ms = Millis(start);
+  Eigen::Isometry3d pose = T_w_b;
+  if (restart_window) {
+    for (const WindowKeyframe& k : window_.keyframes()) marginalized_.push_back({k.id, 0.0, PoseFromArray(k.T_w_b.data())});
+    window_ = WindowBA(rig_, options_.ba);
+  }
+  if (options_.run_ba) {
+    const auto ba_start = std::chrono::steady_clock::now();
+    WindowKeyframe k;
+    k.id = frame.index;
+    k.T_w_b = PoseToVector(T_w_b);
+    k.pyramids = pyramids;
+    // The window's share: every n-th point (the selection spreads them over the images).
+    const int stride = std::max<int>(1, static_cast<int>(points.size()) / std::max(1, options_.ba_points_per_keyframe));
+    for (std::size_t i = 0; i < points.size(); i += stride) k.points.push_back(points[i]);
+    window_.AddKeyframe(std::move(k));
+    if (window_.keyframes().size() >= 2) window_.Optimize();
+    while (static_cast<int>(window_.keyframes().size()) > options_.window_size) {
+      const WindowKeyframe& oldest = window_.keyframes().front();
+      marginalized_.push_back({oldest.id, 0.0, PoseFromArray(oldest.T_w_b.data())});
+      window_.Marginalize(oldest.id);
+    }
+    pose = PoseFromArray(window_.keyframes().back().T_w_b.data());
+    result->ba_ms = Millis(ba_start);
+  }
+  tracker_.SetKeyframe(pyramids, points);
+  keyframe_id_ = frame.index;
+  keyframe_stamps_.emplace_back(frame.index, frame.timestamp);
+  T_w_kf_ = pose;
+  T_cur_kf_last_ = Eigen::Isometry3d::Identity();
+  frames_since_keyframe_ = 0;
+  result->keyframe = true;
+  result->T_w_b = pose;
+}
+
+FrameResult Odometry::Process(const Frame& frame) {
+  FrameResult result;
+  result.index = frame.index;
+  result.timestamp = frame.timestamp;
+  const std::vector<ImagePyramid> pyramids = BuildPyramids(frame.images, options_.pyramid);
+  if (keyframe_id_ < 0) {
+    result.tracked = true;
+    MakeKeyframe(frame, pyramids, Eigen::Isometry3d::Identity(), false, &result);
+    return result;
+  }
+  // Constant velocity: the last step's motion again.
+  const Eigen::Isometry3d prediction = velocity_ * T_cur_kf_last_;
+  const auto start = std::chrono::steady_clock::now();
+  result.tracking = tracker_.TrackWithGuesses(pyramids, TrackingGuesses(prediction), options_.good_rmse);
+  result.track_ms = Millis(start);
+  result.tracked = result.tracking.success;
+  const Eigen::Isometry3d T_cur_kf = result.tracked ? result.tracking.T_cur_kf : prediction;
+  velocity_ = T_cur_kf * T_cur_kf_last_.inverse();
+  T_cur_kf_last_ = T_cur_kf;
+  ++frames_since_keyframe_;
+  const Eigen::Isometry3d T_w_b = T_w_kf_ * T_cur_kf.inverse();
+  result.T_w_b = T_w_b;
+  if (!result.tracked) {
+    // Lost: a fresh keyframe from this frame's LiDAR at the predicted pose,
+    // starting a new window (its oldest keyframe holds the gauge there).
+    const Eigen::Isometry3d velocity = velocity_;
+    MakeKeyframe(frame, pyramids, T_w_b, true, &result);
+    velocity_ = velocity;
+    return result;
+  }
+  const bool far = T_cur_kf.translation().norm() > options_.keyframe_translation_m ||
+                   AngleDeg(T_cur_kf) > options_.keyframe_rotation_deg;
+  const bool weak = result.tracking.inlier_fraction < options_.keyframe_inlier_fraction;
+  if (far || weak || frames_since_keyframe_ >= options_.max_keyframe_gap) {
+    const Eigen::Isometry3d velocity = velocity_;
+    MakeKeyframe(frame, pyramids, T_w_b, false, &result);
+    velocity_ = velocity;
+  }
+  return result;
+}
+
+std::vector<KeyframePose> Odometry::Keyframes() const {
+  std::vector<KeyframePose> out = marginalized_;
+  for (const WindowKeyframe& k : window_.keyframes()) out.push_back({k.id, 0.0, PoseFromArray(k.T_w_b.data())});
+  for (KeyframePose& k : out) {
+    for (const auto& [index, t] : keyframe_stamps_)
+      if (index == k.index) k.timestamp = t;
+  }
+  return out;
+}
+
+}  // namespace pdlvo

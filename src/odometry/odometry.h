@@ -1,0 +1,85 @@
+#pragma once
+// The odometry pipeline (DESIGN.md 1): per frame, track against the newest
+// keyframe over all camera pairs from a constant-velocity prediction; make a
+// keyframe when the view changed enough (LiDAR depth for its points), refine
+// the window of keyframes by bundle adjustment, marginalise the oldest, and
+// output T_w_body of every frame (w = body frame of the first frame).
+#include <memory>
+#include <vector>
+
+#include "core/frame.h"
+#include "core/image_pyramid.h"
+#include "core/rig.h"
+#include "odometry/frontend/lidar_projection.h"
+#include "odometry/frontend/point_selector.h"
+#include "problems/tracking_problem.h"
+#include "problems/window_ba.h"
+
+namespace pdlvo {
+
+struct OdometryOptions {
+  TrackingOptions tracking;
+  WindowBAOptions ba;
+  ProjectionOptions projection;
+  SelectionOptions selection;   // points per keyframe for tracking
+  int ba_points_per_keyframe = 250;  // the window keeps about window_size x this (DSO: 1500)
+  PyramidOptions pyramid;
+  int window_size = 6;
+  bool run_ba = true;
+  // A new keyframe when the motion since the last one exceeds these, the
+  // tracking inliers drop below the fraction, or after max_keyframe_gap frames.
+  double keyframe_translation_m = 1.0;
+  double keyframe_rotation_deg = 15.0;
+  double keyframe_inlier_fraction = 0.8;
+  int max_keyframe_gap = 8;
+  double good_rmse = 12.0;  // accept the first guess that tracks with at most this RMSE
+
+  OdometryOptions() {
+    ba.max_levels = 1;  // keyframes arrive tracked: the finest level suffices
+  }
+};
+
+struct FrameResult {
+  int index = 0;
+  double timestamp = 0.0;
+  Eigen::Isometry3d T_w_b = Eigen::Isometry3d::Identity();
+  bool tracked = false;   // false: the pose is the motion prediction
+  bool keyframe = false;
+  TrackingResult tracking;
+  double track_ms = 0.0, frontend_ms = 0.0, ba_ms = 0.0;
+};
+
+struct KeyframePose {
+  int index;
+  double timestamp;
+  Eigen::Isometry3d T_w_b;
+};
+
+class Odometry {
+ public:
+  Odometry(const Rig& rig, const OdometryOptions& options);
+
+  FrameResult Process(const Frame& frame);
+
+  // Final poses of every keyframe made so far (those in the window as the
+  // BA left them).
+  std::vector<KeyframePose> Keyframes() const;
+
+ private:
+  void MakeKeyframe(const Frame& frame, const std::vector<ImagePyramid>& pyramids, const Eigen::Isometry3d& T_w_b,
+                    bool restart_window, FrameResult* result);
+
+  Rig rig_;
+  OdometryOptions options_;
+  Tracker tracker_;
+  WindowBA window_;
+  int keyframe_id_ = -1;                 // frame index of the newest keyframe
+  Eigen::Isometry3d T_w_kf_ = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d T_cur_kf_last_ = Eigen::Isometry3d::Identity();  // of the previous frame
+  Eigen::Isometry3d velocity_ = Eigen::Isometry3d::Identity();       // T_cur_prev of the previous step
+  int frames_since_keyframe_ = 0;
+  std::vector<KeyframePose> marginalized_;              // keyframes that left the window
+  std::vector<std::pair<int, double>> keyframe_stamps_;  // (frame index, timestamp) of every keyframe
+};
+
+}  // namespace pdlvo
