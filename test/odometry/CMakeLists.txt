@@ -1,1 +1,3 @@
 pdlvo_add_gtest(test_frontend SOURCES test_frontend.cc LIBS pdlvo_odometry pdlvo_synthetic)
+pdlvo_add_gtest(test_odometry SOURCES test_odometry.cc LIBS pdlvo_odometry pdlvo_synthetic)
+add_dependencies(test_odometry pdlvo_run pdlvo_eval)

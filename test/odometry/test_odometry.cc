@@ -1,0 +1,92 @@
+#include "odometry/odometry.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+
+#include "core/sequence.h"
+#include "core/trajectory_association.h"
+#include "core/trajectory_io.h"
+#include "core/trajectory_metrics.h"
+#include "synthetic/synthesizer.h"
+#include "testing/temp_dir.h"
+
+namespace pdlvo {
+namespace {
+
+struct Rendered {
+  Rendered(int frames) {
+    synthetic::SynthesisOptions options;
+    options.frames = frames;
+    options.scale = 0.5;
+    synthetic::SynthesizeSequence(synthetic::ReadScenarioYaml(PDLVO_DATA_DIR "/scenarios/campus_day.yaml"),
+                                  dir.File("seq"), options);
+    reader = std::make_unique<SequenceReader>(dir.File("seq"));
+  }
+  Trajectory Run(int frames, int* tracked) const {
+    Odometry odometry(reader->rig(), OdometryOptions());
+    Trajectory estimate;
+    *tracked = 0;
+    for (int i = 0; i < frames; ++i) {
+      const FrameResult r = odometry.Process(reader->ReadFrame(i));
+      *tracked += r.tracked;
+      estimate.push_back({r.timestamp, r.T_w_b});
+    }
+    return estimate;
+  }
+  testing::TempDir dir;
+  std::unique_ptr<SequenceReader> reader;
+};
+
+const Rendered& Campus() {
+  static const Rendered rendered(30);
+  return rendered;
+}
+
+TEST(Odometry, TracksCampusDayWithCentimetreAccuracy) {
+  const Rendered& r = Campus();
+  int tracked = 0;
+  const Trajectory estimate = r.Run(30, &tracked);
+  EXPECT_EQ(tracked, 30);
+  const auto pairs = SelectPairs(*r.reader->ground_truth(), estimate, AssociateByTime(*r.reader->ground_truth(), estimate));
+  ASSERT_EQ(pairs.est.size(), 30u);
+  const ApeResult ape = ComputeApe(pairs.ref, pairs.est, Alignment::kSE3);
+  std::printf("campus_day, 30 frames at half size: ATE %.4f m (%.3f%% of %.2f m)\n", ape.stats.rmse, ape.rmse_percent,
+              ape.path_length_m);
+  // 60 frames measured 1.5 cm (0.09%); LiDAR depth keeps the scale.
+  EXPECT_LT(ape.stats.rmse, 0.03);
+  EXPECT_LT(ape.rmse_percent, 0.5);
+}
+
+TEST(Odometry, IsDeterministic) {
+  const Rendered& r = Campus();
+  int t1 = 0, t2 = 0;
+  const Trajectory a = r.Run(10, &t1), b = r.Run(10, &t2);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].T_w_b.matrix(), b[i].T_w_b.matrix()) << i;
+}
+
+TEST(Odometry, ToolWritesReadableOutputs) {
+  const Rendered& r = Campus();
+  testing::TempDir out;
+  const std::string run = std::string(PDLVO_BIN_DIR) + "/pdlvo_run --sequence=" + r.dir.File("seq") +
+                          " --max_frames=6 --out=" + out.File("o") + " > /dev/null 2>&1";
+  ASSERT_EQ(std::system(run.c_str()), 0);
+  const Trajectory written = ReadTumTrajectory(out.File("o/trajectory.tum"));
+  EXPECT_EQ(written.size(), 6u);
+  EXPECT_GE(ReadTumTrajectory(out.File("o/keyframes.tum")).size(), 1u);
+  const std::string eval = std::string(PDLVO_BIN_DIR) + "/pdlvo_eval --gt=" + r.dir.File("seq/groundtruth.tum") +
+                           " --est=" + out.File("o/trajectory.tum") + " > /dev/null";
+  EXPECT_EQ(std::system(eval.c_str()), 0);
+  std::ifstream metrics(out.File("o/metrics.json"));
+  const std::string text((std::istreambuf_iterator<char>(metrics)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\"frames\": 6"), std::string::npos) << text;
+  EXPECT_NE(text.find("\"ate_rmse_m\""), std::string::npos) << text;
+  const std::string bad = std::string(PDLVO_BIN_DIR) + "/pdlvo_run --sequence=/nonexistent --out=" + out.File("b") +
+                          " > /dev/null 2>&1";
+  EXPECT_EQ(WEXITSTATUS(std::system(bad.c_str())), 1);
+}
+
+}  // namespace
+}  // namespace pdlvo
