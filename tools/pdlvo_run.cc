@@ -21,7 +21,7 @@
 
 DEFINE_string(sequence, "", "pdlvo sequence folder. Default: a built-in campus_day sequence (60 frames at half "
                             "size), rendered once into <out>/default_sequence.");
-DEFINE_string(out, "pdlvo_out", "Output folder: trajectory.tum, keyframes.tum, metrics.json.");
+DEFINE_string(out, "pdlvo_out", "Output folder: trajectory.tum, keyframes.tum, metrics.json, timing.csv.");
 DEFINE_string(cameras, "all", "Cameras to use: all, or a list such as 4 (the forward camera alone).");
 DEFINE_bool(cross_view, true, "Track with all keyframe-camera x current-camera pairs (false: same camera only).");
 DEFINE_int32(start_frame, 0, "First frame (0-based row of frames.csv).");
@@ -84,6 +84,10 @@ int main(int argc, char** argv) {
                                          : reader.num_frames();
     pdlvo::Odometry odometry(reader.rig(), options);
     pdlvo::TumTrajectoryWriter trajectory_writer((fs::path(FLAGS_out) / "trajectory.tum").string());
+    const std::string timing_path = (fs::path(FLAGS_out) / "timing.csv").string();
+    std::FILE* timing = std::fopen(timing_path.c_str(), "w");
+    if (timing == nullptr) throw pdlvo::FileError(timing_path, "cannot open for writing");
+    std::fprintf(timing, "index,timestamp,tracked,keyframe,track_ms,frontend_ms,ba_ms,frame_ms,rmse,inlier_fraction,guess\n");
     pdlvo::Trajectory estimate;
     std::vector<double> track_ms, ba_ms, frame_ms;
     int tracked = 0;
@@ -96,6 +100,10 @@ int main(int argc, char** argv) {
       if (r.track_ms > 0) track_ms.push_back(r.track_ms);
       if (r.ba_ms > 0) ba_ms.push_back(r.ba_ms);
       tracked += r.tracked;
+      std::fprintf(timing, "%d,%.9f,%d,%d,%.3f,%.3f,%.3f,%.3f,%.4f,%.4f,%d\n", r.index, r.timestamp, r.tracked ? 1 : 0,
+                   r.keyframe ? 1 : 0, r.track_ms, r.frontend_ms, r.ba_ms, frame_ms.back(), r.tracking.rmse,
+                   r.tracking.inlier_fraction, r.tracking.guess);
+      std::fflush(timing);
       const pdlvo::StampedPose pose{r.timestamp, r.T_w_b};
       trajectory_writer.Append(pose);
       estimate.push_back(pose);
@@ -105,6 +113,7 @@ int main(int argc, char** argv) {
                    (total - done) * elapsed / done, r.tracked ? "" : " (lost)");
     }
     std::fprintf(stderr, "\n");
+    std::fclose(timing);
     pdlvo::Trajectory keyframes;
     for (const pdlvo::KeyframePose& k : odometry.Keyframes()) keyframes.push_back({k.timestamp, k.T_w_b});
     std::sort(keyframes.begin(), keyframes.end(), [](const auto& a, const auto& b) { return a.t < b.t; });

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# The paper-style evaluation: renders every scenario (cached) and runs the
+# odometry in three modes: all cameras with cross-view pairs ("ours"), all
+# cameras without them ("w/o CFDV"), the forward camera alone ("mono").
+# Prints a markdown table. Usage:
+#   bench/run_suite.sh [frames=300] [scale=1.0] [workdir=/tmp/pdlvo_suite]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+frames=${1:-300}
+scale=${2:-1.0}
+work=${3:-/tmp/pdlvo_suite}
+front=4  # rig camera looking along body +x (Ladybug camera 5)
+mkdir -p "$work"
+metric() { python3 -c "import json,sys; m=json.load(open(sys.argv[1])); print(sys.argv[2] % tuple(m[k] for k in sys.argv[3:]))" "$@"; }
+echo "| scenario | length (m) | frames | ours ATE m (%) | w/o CFDV ATE m (%) | mono ATE m (%) | ours tracked % | ours ms/frame |"
+echo "|---|---|---|---|---|---|---|---|"
+for scenario in data/scenarios/*.yaml; do
+  name=$(basename "$scenario" .yaml)
+  seq="$work/seq_${name}_${frames}_${scale}"
+  if [[ ! -f "$seq/meta.yaml" ]]; then
+    ./build/bin/pdlvo_synth --scenario="$scenario" --out="$seq" --frames="$frames" --scale="$scale" > /dev/null 2>&1
+  fi
+  ./build/bin/pdlvo_run --sequence="$seq" --out="$work/$name/ours" > /dev/null 2>&1 || true
+  ./build/bin/pdlvo_run --sequence="$seq" --out="$work/$name/nocfdv" --cross_view=false > /dev/null 2>&1 || true
+  ./build/bin/pdlvo_run --sequence="$seq" --out="$work/$name/mono" --cameras=$front > /dev/null 2>&1 || true
+  row="| $name | $(metric "$work/$name/ours/metrics.json" "%.1f" path_length_m) | $frames"
+  for mode in ours nocfdv mono; do
+    if [[ -f "$work/$name/$mode/metrics.json" ]]; then
+      row="$row | $(metric "$work/$name/$mode/metrics.json" "%.3f (%.2f%%)" ate_rmse_m ate_percent)"
+    else
+      row="$row | failed"
+    fi
+  done
+  row="$row | $(metric "$work/$name/ours/metrics.json" "%.0f" tracked_frames) / $frames"
+  row="$row | $(metric "$work/$name/ours/metrics.json" "%.0f" frame_ms_mean) |"
+  echo "$row"
+done
