@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -31,6 +32,11 @@ DEFINE_bool(ba, true, "Refine the keyframe window by bundle adjustment.");
 namespace fs = std::filesystem;
 
 namespace {
+
+// Set by SIGINT/SIGTERM: the run finishes the current frame, writes its
+// outputs and exits cleanly (a signal handler can only reach such a flag).
+volatile std::sig_atomic_t stop_requested = 0;
+extern "C" void RequestStop(int) { stop_requested = 1; }
 
 std::string DefaultSequence(const std::string& out) {
   const std::string dir = (fs::path(out) / "default_sequence").string();
@@ -92,7 +98,9 @@ int main(int argc, char** argv) {
     std::vector<double> track_ms, ba_ms, frame_ms;
     int tracked = 0;
     const auto run_start = std::chrono::steady_clock::now();
-    for (int i = FLAGS_start_frame; i < end; ++i) {
+    std::signal(SIGINT, RequestStop);
+    std::signal(SIGTERM, RequestStop);
+    for (int i = FLAGS_start_frame; i < end && !stop_requested; ++i) {
       const pdlvo::Frame frame = reader.ReadFrame(i);
       const auto start = std::chrono::steady_clock::now();
       const pdlvo::FrameResult r = odometry.Process(frame);
@@ -112,7 +120,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "\rpdlvo_run: frame %d/%d, %.1f frames/s, ETA %.0f s%s   ", done, total, done / elapsed,
                    (total - done) * elapsed / done, r.tracked ? "" : " (lost)");
     }
-    std::fprintf(stderr, "\n");
+    std::fprintf(stderr, stop_requested ? "\npdlvo_run: stopped by a signal; writing the outputs\n" : "\n");
     std::fclose(timing);
     pdlvo::Trajectory keyframes;
     for (const pdlvo::KeyframePose& k : odometry.Keyframes()) keyframes.push_back({k.timestamp, k.T_w_b});

@@ -1,5 +1,6 @@
 #include "odometry/odometry.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -17,11 +18,23 @@ double AngleDeg(const Eigen::Isometry3d& T) { return SO3Log(Eigen::Matrix3d(T.li
 Odometry::Odometry(const Rig& rig, const OdometryOptions& options)
     : rig_(rig), options_(options), tracker_(rig, options.tracking), window_(rig, options.ba) {}
 
-void Odometry::MakeKeyframe(const Frame& frame, const std::vector<ImagePyramid>& pyramids,
+void Odometry::MakeKeyframe(const Frame& frame, const std::vector<ImagePyramid>& all_pyramids,
                             const Eigen::Isometry3d& T_w_b, bool restart_window, FrameResult* result) {
   const auto start = std::chrono::steady_clock::now();
+  // Cameras left out (options.tracking.cameras) give no points and no BA
+  // residuals, so the whole point budget goes to the cameras in use.
+  std::vector<ImageF> images = frame.images;
+  std::vector<ImagePyramid> pyramids = all_pyramids;
+  if (!options_.tracking.cameras.empty()) {
+    for (int c = 0; c < rig_.num_cameras(); ++c) {
+      const auto& used = options_.tracking.cameras;
+      if (std::find(used.begin(), used.end(), c) != used.end()) continue;
+      if (c < static_cast<int>(images.size())) images[c] = ImageF();
+      if (c < static_cast<int>(pyramids.size())) pyramids[c] = ImagePyramid();
+    }
+  }
   const auto projections = ProjectScan(frame.scan, rig_, options_.projection);
-  const std::vector<DepthPoint> points = SelectPoints(frame.images, rig_, projections, options_.selection);
+  const std::vector<DepthPoint> points = SelectPoints(images, rig_, projections, options_.selection);
   result->frontend_ms = Millis(start);
   Eigen::Isometry3d pose = T_w_b;
   if (restart_window) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 
 #include "core/sequence.h"
@@ -86,6 +87,26 @@ TEST(Odometry, ToolWritesReadableOutputs) {
   const std::string bad = std::string(PDLVO_BIN_DIR) + "/pdlvo_run --sequence=/nonexistent --out=" + out.File("b") +
                           " > /dev/null 2>&1";
   EXPECT_EQ(WEXITSTATUS(std::system(bad.c_str())), 1);
+}
+
+TEST(Odometry, AKilledRunLeavesAValidTrajectory) {
+  const Rendered& r = Campus();
+  for (const std::string signal : {"KILL", "INT"}) {
+    testing::TempDir out;
+    // About 1.5 s: a part of the 30 frames.
+    const std::string run = "timeout -s " + signal + " 1.5 " + std::string(PDLVO_BIN_DIR) + "/pdlvo_run --sequence=" +
+                            r.dir.File("seq") + " --out=" + out.File("o") + " > /dev/null 2>&1";
+    std::system(run.c_str());
+    ASSERT_TRUE(std::filesystem::exists(out.File("o/trajectory.tum"))) << run;
+    const Trajectory written = ReadTumTrajectory(out.File("o/trajectory.tum"));  // throws if malformed
+    EXPECT_GE(written.size(), 1u) << signal;
+    EXPECT_LT(written.size(), 30u) << signal << ": the run was not interrupted";
+    if (signal == "INT") {
+      // A clean stop still writes the summary outputs.
+      EXPECT_TRUE(std::filesystem::exists(out.File("o/metrics.json")));
+      EXPECT_TRUE(std::filesystem::exists(out.File("o/keyframes.tum")));
+    }
+  }
 }
 
 }  // namespace

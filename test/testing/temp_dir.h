@@ -5,19 +5,23 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <stdexcept>
 #include <unistd.h>
+#include <cstdlib>
 
 namespace pdlvo::testing {
 
 class TempDir {
  public:
+  // A new folder named after the running test, unique (mkdtemp), so that
+  // several in one test (or one kept by a static) never collide.
   TempDir() {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = std::filesystem::temp_directory_path() /
-            ("pdlvo_test_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" +
-             std::to_string(::getpid()));
-    std::filesystem::remove_all(path_);
-    std::filesystem::create_directories(path_);
+    std::string name = (std::filesystem::temp_directory_path() /
+                        ("pdlvo_test_" + std::string(info->test_suite_name()) + "_" + info->name() + "_XXXXXX"))
+                           .string();
+    if (::mkdtemp(name.data()) == nullptr) throw std::runtime_error("mkdtemp failed for " + name);
+    path_ = name;
   }
   ~TempDir() { std::filesystem::remove_all(path_); }
   TempDir(const TempDir&) = delete;
