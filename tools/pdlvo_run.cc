@@ -28,6 +28,8 @@ DEFINE_bool(cross_view, true, "Track with all keyframe-camera x current-camera p
 DEFINE_int32(start_frame, 0, "First frame (0-based row of frames.csv).");
 DEFINE_int32(max_frames, -1, "At most this many frames (default: all).");
 DEFINE_bool(ba, true, "Refine the keyframe window by bundle adjustment.");
+DEFINE_double(good_rmse_factor, 1.3, "Accept the first initial guess that tracks with an RMSE of at most this\n"
+                                     "factor x the previous frame's; otherwise try the others, keep the lowest RMSE.");
 
 namespace fs = std::filesystem;
 
@@ -78,6 +80,7 @@ int main(int argc, char** argv) {
     pdlvo::OdometryOptions options;
     options.tracking.cross_view = FLAGS_cross_view;
     options.run_ba = FLAGS_ba;
+    options.good_rmse_factor = FLAGS_good_rmse_factor;
     if (FLAGS_cameras != "all") {
       options.tracking.cameras = pdlvo::tools::ParseIntList(FLAGS_cameras, "cameras");
       for (int c : options.tracking.cameras)

@@ -83,9 +83,11 @@ FrameResult Odometry::Process(const Frame& frame) {
   // Constant velocity: the last step's motion again.
   const Eigen::Isometry3d prediction = velocity_ * T_cur_kf_last_;
   const auto start = std::chrono::steady_clock::now();
-  result.tracking = tracker_.TrackWithGuesses(pyramids, TrackingGuesses(prediction), options_.good_rmse);
+  const double good_rmse = last_rmse_ > 0.0 ? options_.good_rmse_factor * last_rmse_ : options_.good_rmse;
+  result.tracking = tracker_.TrackWithGuesses(pyramids, TrackingGuesses(prediction), good_rmse);
   result.track_ms = Millis(start);
   result.tracked = result.tracking.success;
+  if (result.tracked) last_rmse_ = result.tracking.rmse;
   const Eigen::Isometry3d T_cur_kf = result.tracked ? result.tracking.T_cur_kf : prediction;
   velocity_ = T_cur_kf * T_cur_kf_last_.inverse();
   T_cur_kf_last_ = T_cur_kf;

@@ -32,7 +32,13 @@ struct OdometryOptions {
   double keyframe_rotation_deg = 15.0;
   double keyframe_inlier_fraction = 0.8;
   int max_keyframe_gap = 8;
-  double good_rmse = 12.0;  // accept the first guess that tracks with at most this RMSE
+  // Accept the first guess that tracks with an RMSE of at most good_rmse_factor
+  // x the previous frame's (good_rmse before the first track); otherwise try
+  // all guesses and keep the lowest RMSE. An absolute threshold fails both
+  // ways: indoors (RMSE ~13) it sent good tracks to wrong minima of other
+  // guesses, in fast turns the guesses are needed.
+  double good_rmse = 12.0;
+  double good_rmse_factor = 1.3;
 
   OdometryOptions() {
     ba.max_levels = 1;  // keyframes arrive tracked: the finest level suffices
@@ -78,6 +84,7 @@ class Odometry {
   Eigen::Isometry3d T_cur_kf_last_ = Eigen::Isometry3d::Identity();  // of the previous frame
   Eigen::Isometry3d velocity_ = Eigen::Isometry3d::Identity();       // T_cur_prev of the previous step
   int frames_since_keyframe_ = 0;
+  double last_rmse_ = 0.0;  // of the previous successful track
   std::vector<KeyframePose> marginalized_;              // keyframes that left the window
   std::vector<std::pair<int, double>> keyframe_stamps_;  // (frame index, timestamp) of every keyframe
 };
