@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
+#include <string>
 
 #include "core/sequence.h"
 #include "odometry/frontend/lidar_projection.h"
@@ -55,6 +56,11 @@ void Run(benchmark::State& state, bool analytic, bool cross_view) {
   state.counters["iterations"] = r.iterations;
   state.counters["blocks"] = r.residuals;
   state.counters["success"] = r.success;
+  // Where the time goes: milliseconds and iterations per pyramid level.
+  for (const TrackingLevelStats& level : r.levels) {
+    state.counters["ms_L" + std::to_string(level.level)] = level.time_ms;
+    state.counters["it_L" + std::to_string(level.level)] = level.iterations;
+  }
 }
 
 void BM_TrackAnalytic(benchmark::State& s) { Run(s, true, true); }

@@ -14,114 +14,166 @@
 //   tracking:     d p_bf / d delta   = [R, -R [p_bk]x]                 (R of x)
 //   BA, host:     d p_bf / d delta_k = R_f^T R_k [I, -[p_bk]x]
 //   BA, target:   d p_bf / d delta_f = [-I, [p_bf]x]
-// and lifted to the 7 ambient columns with J_ambient = J_tangent * MinusJacobian(x),
-// so that Ceres' J_ambient * PlusJacobian(x) gives J_tangent back.
+// and, for Ceres, lifted to the 7 ambient columns with
+// J_ambient = J_tangent * MinusJacobian(x), so that Ceres'
+// J_ambient * PlusJacobian(x) gives J_tangent back.
 #include <ceres/autodiff_cost_function.h>
 #include <ceres/sized_cost_function.h>
 
+#include <array>
 #include <memory>
+#include <utility>
 
 #include "core/pose_manifold.h"
 #include "factors/photometric_observation.h"
 
 namespace pdlvo {
 
-template <int N>
-class PhotometricTrackingFactor final : public ceres::SizedCostFunction<N, 7> {
- public:
-  explicit PhotometricTrackingFactor(const PhotometricObservation<N>& observation)
-      : obs_(observation), p_bk_(observation.HostPointInBody()) {
-    obs_.CheckTarget();
-  }
-
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
-    const double* x = parameters[0];
-    const Eigen::Map<const Eigen::Vector3d> t(x);
-    const Eigen::Map<const Eigen::Quaterniond> q(x + 3);
-    const Eigen::Matrix3d R = q.toRotationMatrix();
-    const Eigen::Vector3d p_bf = R * p_bk_ + t;
-    if (jacobians == nullptr || jacobians[0] == nullptr) {
-      obs_.ResidualsAndJacobian(p_bf, residuals, nullptr, nullptr);
-      return true;
-    }
-    Eigen::Matrix<double, N, 2> G;
-    Eigen::Matrix<double, 2, 3> B;
-    Eigen::Map<Eigen::Matrix<double, N, 7, Eigen::RowMajor>> J(jacobians[0]);
-    if (!obs_.ResidualsAndJacobian(p_bf, residuals, &G, &B)) {
-      J.setZero();
-      return true;
-    }
-    // d u' / d delta (2 x 6), lifted to 2 x 7, then the N x 2 gradients.
-    Eigen::Matrix<double, 2, 6> du;
-    du.leftCols<3>() = B * R;
-    du.rightCols<3>() = -du.leftCols<3>() * Hat(p_bk_);
-    J.noalias() = G * PoseManifold::Lift<2>(du, R, q);
-    return true;
-  }
-
-  const PhotometricObservation<N>& observation() const { return obs_; }
-
- private:
-  PhotometricObservation<N> obs_;
-  Eigen::Vector3d p_bk_;
+// A body pose [t, q] unpacked once per evaluation (shared by every residual
+// of a batch that reads the same parameter block).
+struct PoseEvaluation {
+  explicit PoseEvaluation(const double* x) : t(x), q(x + 3), R(q.toRotationMatrix()) {}
+  Eigen::Vector3d t;
+  Eigen::Quaterniond q;
+  Eigen::Matrix3d R;
 };
 
+// The analytic tracking residual of one observation: residuals (N) and, when
+// J is not null, the N x 6 row-major Jacobian in the tangent space of x.
+// Plain data, so that a batch can hold many (see factors/square_root_batch.h).
 template <int N>
-class PhotometricBAFactor final : public ceres::SizedCostFunction<N, 7, 7> {
- public:
-  explicit PhotometricBAFactor(const PhotometricObservation<N>& observation)
-      : obs_(observation), p_bk_(observation.HostPointInBody()) {
-    obs_.CheckTarget();
+struct TrackingResidual {
+  static constexpr int kNumResiduals = N;
+  static constexpr int kNumPoses = 1;
+  using TangentJacobian = Eigen::Matrix<double, N, 6, Eigen::RowMajor>;
+
+  explicit TrackingResidual(const PhotometricObservation<N>& observation)
+      : obs(observation), p_bk(observation.HostPointInBody()) {
+    obs.CheckTarget();
   }
 
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
-    const double* xk = parameters[0];
-    const double* xf = parameters[1];
-    const Eigen::Map<const Eigen::Quaterniond> qk(xk + 3), qf(xf + 3);
-    const Eigen::Matrix3d Rk = qk.toRotationMatrix();
-    const Eigen::Matrix3d Rf = qf.toRotationMatrix();
-    const Eigen::Vector3d p_w = Rk * p_bk_ + Eigen::Map<const Eigen::Vector3d>(xk);
-    const Eigen::Vector3d p_bf = Rf.transpose() * (p_w - Eigen::Map<const Eigen::Vector3d>(xf));
-    const bool want_host = jacobians != nullptr && jacobians[0] != nullptr;
-    const bool want_target = jacobians != nullptr && jacobians[1] != nullptr;
-    if (!want_host && !want_target) {
-      obs_.ResidualsAndJacobian(p_bf, residuals, nullptr, nullptr);
-      return true;
+  // x[0]: T_cur_kf. J[0]: its tangent Jacobian (may be null).
+  void Evaluate(const PoseEvaluation* x, double* residuals, double* const* J) const {
+    const Eigen::Matrix3d& R = x[0].R;
+    const Eigen::Vector3d p_bf = R * p_bk + x[0].t;
+    if (J == nullptr || J[0] == nullptr) {
+      obs.ResidualsAndJacobian(p_bf, residuals, nullptr, nullptr);
+      return;
     }
     Eigen::Matrix<double, N, 2> G;
     Eigen::Matrix<double, 2, 3> B;
-    const bool inside = obs_.ResidualsAndJacobian(p_bf, residuals, &G, &B);
+    Eigen::Map<TangentJacobian> J0(J[0]);
+    if (!obs.ResidualsAndJacobian(p_bf, residuals, &G, &B)) {
+      J0.setZero();
+      return;
+    }
+    // d u' / d delta (2 x 6), then the N x 2 gradients.
+    Eigen::Matrix<double, 2, 6> du;
+    du.leftCols<3>() = B * R;
+    du.rightCols<3>() = -du.leftCols<3>() * Hat(p_bk);
+    J0.noalias() = G * du;
+  }
+
+  PhotometricObservation<N> obs;
+  Eigen::Vector3d p_bk;
+};
+
+// The analytic BA residual: x[0] = T_w_bk (host), x[1] = T_w_bf (target);
+// tangent Jacobians J[0], J[1] (either may be null).
+template <int N>
+struct BAResidual {
+  static constexpr int kNumResiduals = N;
+  static constexpr int kNumPoses = 2;
+  using TangentJacobian = Eigen::Matrix<double, N, 6, Eigen::RowMajor>;
+
+  explicit BAResidual(const PhotometricObservation<N>& observation)
+      : obs(observation), p_bk(observation.HostPointInBody()) {
+    obs.CheckTarget();
+  }
+
+  void Evaluate(const PoseEvaluation* x, double* residuals, double* const* J) const {
+    const PoseEvaluation& k = x[0];
+    const PoseEvaluation& f = x[1];
+    const Eigen::Vector3d p_w = k.R * p_bk + k.t;
+    const Eigen::Vector3d p_bf = f.R.transpose() * (p_w - f.t);
+    const bool want_host = J != nullptr && J[0] != nullptr;
+    const bool want_target = J != nullptr && J[1] != nullptr;
+    if (!want_host && !want_target) {
+      obs.ResidualsAndJacobian(p_bf, residuals, nullptr, nullptr);
+      return;
+    }
+    Eigen::Matrix<double, N, 2> G;
+    Eigen::Matrix<double, 2, 3> B;
+    const bool inside = obs.ResidualsAndJacobian(p_bf, residuals, &G, &B);
     if (want_host) {
-      Eigen::Map<Eigen::Matrix<double, N, 7, Eigen::RowMajor>> J(jacobians[0]);
+      Eigen::Map<TangentJacobian> Jk(J[0]);
       if (inside) {
         Eigen::Matrix<double, 2, 6> du;
-        du.leftCols<3>() = B * (Rf.transpose() * Rk);
-        du.rightCols<3>() = -du.leftCols<3>() * Hat(p_bk_);
-        J.noalias() = G * PoseManifold::Lift<2>(du, Rk, qk);
+        du.leftCols<3>() = B * (f.R.transpose() * k.R);
+        du.rightCols<3>() = -du.leftCols<3>() * Hat(p_bk);
+        Jk.noalias() = G * du;
       } else {
-        J.setZero();
+        Jk.setZero();
       }
     }
     if (want_target) {
-      Eigen::Map<Eigen::Matrix<double, N, 7, Eigen::RowMajor>> J(jacobians[1]);
+      Eigen::Map<TangentJacobian> Jf(J[1]);
       if (inside) {
         Eigen::Matrix<double, 2, 6> du;
         du.leftCols<3>() = -B;
         du.rightCols<3>() = B * Hat(p_bf);
-        J.noalias() = G * PoseManifold::Lift<2>(du, Rf, qf);
+        Jf.noalias() = G * du;
       } else {
-        J.setZero();
+        Jf.setZero();
       }
+    }
+  }
+
+  PhotometricObservation<N> obs;
+  Eigen::Vector3d p_bk;
+};
+
+// One Ceres block per observation: the member's tangent Jacobians lifted to
+// the 7 ambient columns Ceres asks for.
+template <typename Residual, int... BlockSizes>
+class PhotometricFactor final : public ceres::SizedCostFunction<Residual::kNumResiduals, BlockSizes...> {
+ public:
+  static constexpr int kN = Residual::kNumResiduals;
+  static constexpr int kPoses = Residual::kNumPoses;
+
+  explicit PhotometricFactor(const PhotometricObservation<kN>& observation) : residual_(observation) {}
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    std::array<PoseEvaluation, kPoses> x = MakePoses(parameters, std::make_index_sequence<kPoses>());
+    std::array<typename Residual::TangentJacobian, kPoses> tangent;
+    std::array<double*, kPoses> J;
+    bool any = false;
+    for (int b = 0; b < kPoses; ++b) {
+      J[b] = jacobians != nullptr && jacobians[b] != nullptr ? tangent[b].data() : nullptr;
+      any = any || J[b] != nullptr;
+    }
+    residual_.Evaluate(x.data(), residuals, any ? J.data() : nullptr);
+    for (int b = 0; b < kPoses; ++b) {
+      if (J[b] == nullptr) continue;
+      Eigen::Map<Eigen::Matrix<double, kN, 7, Eigen::RowMajor>> ambient(jacobians[b]);
+      ambient = PoseManifold::Lift<kN>(tangent[b], x[b].R, x[b].q);
     }
     return true;
   }
 
-  const PhotometricObservation<N>& observation() const { return obs_; }
-
  private:
-  PhotometricObservation<N> obs_;
-  Eigen::Vector3d p_bk_;
+  template <std::size_t... B>
+  static std::array<PoseEvaluation, kPoses> MakePoses(double const* const* parameters, std::index_sequence<B...>) {
+    return {PoseEvaluation(parameters[B])...};
+  }
+
+  Residual residual_;
 };
+
+template <int N>
+using PhotometricTrackingFactor = PhotometricFactor<TrackingResidual<N>, 7>;
+template <int N>
+using PhotometricBAFactor = PhotometricFactor<BAResidual<N>, 7, 7>;
 
 // The automatic-differentiation references.
 template <int N>

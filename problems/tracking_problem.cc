@@ -12,6 +12,7 @@
 #include "core/pose_manifold.h"
 #include "factors/loss_factory.h"
 #include "factors/photometric_factor.h"
+#include "factors/square_root_batch.h"
 
 namespace pdlvo {
 namespace {
@@ -217,11 +218,17 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
       problem_options.disable_all_safety_checks = true;  // the blocks are built right here
       ceres::Problem problem(problem_options);
       problem.AddParameterBlock(x.data(), 7, &manifold);
-      for (const PhotometricObservation<N>& obs : blocks) {
-        problem.AddResidualBlock(
-            MakeTrackingFactor<N>(obs, options_.analytic ? Differentiation::kAnalytic : Differentiation::kAutomatic)
-                .release(),
-            loss.get(), x.data());
+      if (options_.analytic && options_.square_root_batch) {
+        problem.AddResidualBlock(new SquareRootBatch<TrackingResidual<N>>(
+                                     std::vector<TrackingResidual<N>>(blocks.begin(), blocks.end()), loss.get()),
+                                 nullptr, x.data());
+      } else {
+        for (const PhotometricObservation<N>& obs : blocks) {
+          problem.AddResidualBlock(
+              MakeTrackingFactor<N>(obs, options_.analytic ? Differentiation::kAnalytic : Differentiation::kAutomatic)
+                  .release(),
+              loss.get(), x.data());
+        }
       }
       ceres::Solver::Options solver_options;
       solver_options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;

@@ -45,6 +45,11 @@ struct TrackingOptions {
   // gap on campus_day at 69%).
   double min_inlier_fraction = 0.65;
   bool analytic = true;              // analytic (fast) or automatic (reference) derivatives
+  // All blocks as one Ceres residual block holding the square root of their
+  // Gauss-Newton system (factors/square_root_batch.h; analytic only): the
+  // same cost, gradient and steps, without Ceres' work per residual row.
+  // false: one Ceres block per observation, the loss applied by Ceres.
+  bool square_root_batch = true;
 };
 
 struct TrackingLevelStats {

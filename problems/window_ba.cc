@@ -12,6 +12,7 @@
 #include "core/pose_manifold.h"
 #include "factors/loss_factory.h"
 #include "factors/photometric_factor.h"
+#include "factors/square_root_batch.h"
 
 namespace pdlvo {
 namespace {
@@ -200,10 +201,21 @@ WindowBAStats WindowBA::Optimize() {
       for (WindowKeyframe& k : keyframes_) problem.AddParameterBlock(k.T_w_b.data(), 7, &manifold);
       problem.SetParameterBlockConstant(keyframes_.front().T_w_b.data());  // the gauge
       std::vector<std::unique_ptr<ceres::CostFunction>> factors;
-      for (const Block& b : blocks) {
-        factors.push_back(MakeBAFactor<kN>(b.obs));
-        problem.AddResidualBlock(factors.back().get(), loss.get(), keyframes_[b.host].T_w_b.data(),
-                                 keyframes_[b.target].T_w_b.data());
+      if (options_.square_root_batch) {
+        // A batch shares its two pose blocks: one per ordered keyframe pair.
+        std::map<std::pair<int, int>, std::vector<BAResidual<kN>>> by_pair;
+        for (const Block& b : blocks) by_pair[{b.host, b.target}].emplace_back(b.obs);
+        for (auto& [pair, members] : by_pair) {
+          factors.push_back(std::make_unique<SquareRootBatch<BAResidual<kN>>>(std::move(members), loss.get()));
+          problem.AddResidualBlock(factors.back().get(), nullptr, keyframes_[pair.first].T_w_b.data(),
+                                   keyframes_[pair.second].T_w_b.data());
+        }
+      } else {
+        for (const Block& b : blocks) {
+          factors.push_back(MakeBAFactor<kN>(b.obs));
+          problem.AddResidualBlock(factors.back().get(), loss.get(), keyframes_[b.host].T_w_b.data(),
+                                   keyframes_[b.target].T_w_b.data());
+        }
       }
       if (prior_ != nullptr && prior_->rank() > 0) {
         std::vector<double*> blocks_of_prior;

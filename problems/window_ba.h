@@ -45,6 +45,10 @@ struct WindowBAOptions {
   double outlier_rms = 30.0;
   double saturation = 250.0;
   double relative_eigenvalue_threshold = 1e-8;  // of the marginalisation prior
+  // One Ceres block per keyframe pair holding the square root of its
+  // Gauss-Newton system (factors/square_root_batch.h): the same cost,
+  // gradient and steps. false: one Ceres block per observation.
+  bool square_root_batch = true;
 };
 
 struct WindowBAStats {

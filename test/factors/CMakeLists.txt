@@ -1,3 +1,4 @@
 pdlvo_add_gtest(test_photometric_factor SOURCES test_photometric_factor.cc LIBS pdlvo_factors)
 pdlvo_add_gtest(test_marginalization_prior SOURCES test_marginalization_prior.cc LIBS pdlvo_factors)
 pdlvo_add_gtest(test_loss_factory SOURCES test_loss_factory.cc LIBS pdlvo_factors)
+pdlvo_add_gtest(test_square_root_batch SOURCES test_square_root_batch.cc LIBS pdlvo_factors)

@@ -80,6 +80,29 @@ TEST(TrackingProblem, CampusFromIdentityIsAccurate) {
 }
 
 
+// The square-root batch hands Ceres the same cost, gradient and Gauss-Newton
+// matrix as one block per observation: the same iterations, the same result
+// (up to rounding), for the default loss and one with rho'' > 0 regions.
+TEST(TrackingProblem, SquareRootBatchTracksLikeOneBlockPerObservation) {
+  const Sequence& seq = Campus();
+  for (const std::string loss : {"huber", "cauchy"}) {
+    TrackingOptions batched, per_block;
+    batched.loss = per_block.loss = loss;
+    per_block.square_root_batch = false;
+    Tracker a(seq.reader->rig(), batched), b(seq.reader->rig(), per_block);
+    a.SetKeyframe(seq.pyramids[2], seq.points[2]);
+    b.SetKeyframe(seq.pyramids[2], seq.points[2]);
+    const TrackingResult ra = a.Track(seq.pyramids[4], Eigen::Isometry3d::Identity());
+    const TrackingResult rb = b.Track(seq.pyramids[4], Eigen::Isometry3d::Identity());
+    ASSERT_TRUE(ra.success && rb.success) << loss;
+    EXPECT_EQ(ra.iterations, rb.iterations) << loss;
+    EXPECT_EQ(ra.residuals, rb.residuals) << loss;
+    const Errors d = ErrorOf(ra.T_cur_kf, rb.T_cur_kf);
+    EXPECT_LT(d.trans_m, 1e-6) << loss;
+    EXPECT_LT(d.rot_deg, 1e-5) << loss;
+  }
+}
+
 TEST(TrackingProblem, ConvergesFromPerturbedGroundTruth) {
   const Sequence& seq = Campus();
   Tracker tracker(seq.reader->rig(), TrackingOptions());

@@ -88,6 +88,28 @@ TEST(WindowBA, ConvergesFromNoiseAndKeepsTheGauge) {
   EXPECT_GT(stats.pair_residuals.size(), 10u);
 }
 
+// One square-root batch per keyframe pair gives Ceres the system of one block
+// per observation: the same iterations and the same poses up to rounding.
+TEST(WindowBA, SquareRootBatchesSolveLikeOneBlockPerObservation) {
+  const Window& w = TheWindow();
+  WindowBAOptions per_block;
+  per_block.square_root_batch = false;
+  per_block.max_levels = 1;
+  WindowBAOptions batched = per_block;
+  batched.square_root_batch = true;
+  WindowBA a = w.Make(0.3, 0.03, 9, batched), b = w.Make(0.3, 0.03, 9, per_block);
+  const WindowBAStats sa = a.Optimize(), sb = b.Optimize();
+  EXPECT_EQ(sa.iterations, sb.iterations);
+  EXPECT_EQ(sa.residuals, sb.residuals);
+  EXPECT_NEAR(sa.final_cost, sb.final_cost, 1e-8 * sb.final_cost);
+  for (std::size_t i = 0; i < a.keyframes().size(); ++i) {
+    const Eigen::Isometry3d d =
+        PoseFromArray(a.keyframes()[i].T_w_b.data()).inverse() * PoseFromArray(b.keyframes()[i].T_w_b.data());
+    EXPECT_LT(d.translation().norm(), 1e-6) << "keyframe " << i;
+    EXPECT_LT(SO3Log(Eigen::Matrix3d(d.linear())).norm(), 1e-7) << "keyframe " << i;
+  }
+}
+
 // Gauss-Newton step of H dx = -g with the oldest keyframe (the gauge) fixed.
 Eigen::VectorXd Step(const Eigen::MatrixXd& H, const Eigen::VectorXd& g) {
   const int n = static_cast<int>(g.size()) - 6;

@@ -1,0 +1,171 @@
+#pragma once
+// Many robustified photometric residuals over the same pose blocks as ONE
+// Ceres residual block that holds the square root of their Gauss-Newton
+// system.
+//
+// Why: with one Ceres block per observation, Ceres' work per residual row
+// (ambient-to-tangent Jacobian products, validity checks, copies into the
+// dense Jacobian, column scaling, J^T J) cost as much as the photometric math
+// itself. Here the members' rows never reach Ceres.
+//
+// Per member i (residual r_i, tangent Jacobian J_i, s_i = |r_i|^2) the loss
+// is applied exactly as Ceres' own Corrector does (ceres/internal/corrector.cc,
+// Triggs et al.): with rho', rho'' at s_i,
+//   alpha = 1 - sqrt(1 + 2 s rho''/rho')   (0 if rho'' <= 0 or s = 0),
+//   r~ = sqrt(rho') / (1 - alpha) r,   J~ = sqrt(rho') (I - alpha r r^T / s) J,
+// and the batch accumulates H = sum J~^T J~, g = sum J~^T r~, c = sum rho(s).
+// Its residual (D + 1 values, D = 6 x poses) and Jacobian are
+//   J_c = [Lambda^1/2 V^T; 0],   r_c = [Lambda^-1/2 V^T g; sqrt(c - |..|^2)]
+// with H = V Lambda V^T (eigenvalues below a relative 1e-12 dropped), so that
+//   J_c^T J_c = H,   J_c^T r_c = g,   |r_c|^2 = c:
+// Ceres' cost, gradient and Gauss-Newton model are exactly those it would
+// form from one block per member with the loss attached, and its
+// Levenberg-Marquardt runs the same iterations. Evaluated without Jacobians
+// (candidate steps) only the norm is meaningful: r_c = [sqrt(c); 0 ...].
+//
+// Member requirements: kNumResiduals, kNumPoses (7-parameter pose blocks on
+// the PoseManifold), TangentJacobian, and Evaluate(const PoseEvaluation* x,
+// double* residuals, double* const* J) writing N x 6 row-major tangent
+// Jacobians where J[b] is not null.
+#include <ceres/cost_function.h>
+#include <ceres/loss_function.h>
+#include <glog/logging.h>
+
+#include <Eigen/Core>
+#include <Eigen/Eigenvalues>
+#include <array>
+#include <cmath>
+#include <utility>
+#include <vector>
+
+#include "core/pose_manifold.h"
+#include "factors/photometric_factor.h"
+
+namespace pdlvo {
+
+template <typename Member>
+class SquareRootBatch final : public ceres::CostFunction {
+ public:
+  static constexpr int kN = Member::kNumResiduals;
+  static constexpr int kPoses = Member::kNumPoses;
+  static constexpr int kD = 6 * kPoses;  // tangent dimension of the batch
+
+  // `loss` (not owned) may be null: plain least squares.
+  SquareRootBatch(std::vector<Member> members, const ceres::LossFunction* loss)
+      : members_(std::move(members)), loss_(loss) {
+    CHECK(!members_.empty()) << "a batch needs at least one member";
+    set_num_residuals(kD + 1);
+    for (int b = 0; b < kPoses; ++b) mutable_parameter_block_sizes()->push_back(7);
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const std::array<PoseEvaluation, kPoses> x = MakePoses(parameters, std::make_index_sequence<kPoses>());
+    bool want_jacobians = false;
+    for (int b = 0; b < kPoses && jacobians != nullptr; ++b) want_jacobians = want_jacobians || jacobians[b] != nullptr;
+    Eigen::Map<Eigen::Matrix<double, kD + 1, 1>> r_c(residuals);
+    if (!want_jacobians) {
+      r_c.setZero();
+      r_c[0] = std::sqrt(Cost(x.data()));
+      return true;
+    }
+    Eigen::Matrix<double, kD, kD> H;
+    Eigen::Matrix<double, kD, 1> g;
+    const double c = NormalEquations(x.data(), &H, &g);
+    // Square root of H by its eigen-decomposition (H is only semi-definite:
+    // a BA pair sees relative motion, 6 of its 12 directions).
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, kD, kD>> eigen(H);
+    const auto& lambda = eigen.eigenvalues();
+    const double threshold = 1e-12 * std::max(lambda.maxCoeff(), 0.0);
+    Eigen::Matrix<double, kD + 1, kD> J_c = Eigen::Matrix<double, kD + 1, kD>::Zero();
+    r_c.setZero();
+    double explained = 0.0;
+    for (int k = 0; k < kD; ++k) {
+      if (!(lambda[k] > threshold)) continue;
+      const double root = std::sqrt(lambda[k]);
+      J_c.row(k) = root * eigen.eigenvectors().col(k).transpose();
+      r_c[k] = eigen.eigenvectors().col(k).dot(g) / root;
+      explained += r_c[k] * r_c[k];
+    }
+    r_c[kD] = std::sqrt(std::max(0.0, c - explained));
+    for (int b = 0; b < kPoses; ++b) {
+      if (jacobians[b] == nullptr) continue;
+      Eigen::Map<Eigen::Matrix<double, kD + 1, 7, Eigen::RowMajor>> ambient(jacobians[b]);
+      ambient = PoseManifold::Lift<kD + 1>(J_c.template middleCols<6>(6 * b), x[b].R, x[b].q);
+    }
+    return true;
+  }
+
+  int num_members() const { return static_cast<int>(members_.size()); }
+
+  // The robustified system in tangent coordinates of the poses (for tests and
+  // diagnostics): returns c = sum rho(s_i) and fills H and g.
+  double NormalEquations(const PoseEvaluation* x, Eigen::Matrix<double, kD, kD>* H,
+                         Eigen::Matrix<double, kD, 1>* g) const {
+    H->setZero();
+    g->setZero();
+    double c = 0.0;
+    Eigen::Matrix<double, kN, 1> r;
+    std::array<typename Member::TangentJacobian, kPoses> Jb;
+    std::array<double*, kPoses> J;
+    for (int b = 0; b < kPoses; ++b) J[b] = Jb[b].data();
+    Eigen::Matrix<double, kN, kD> Ji;
+    for (const Member& m : members_) {
+      m.Evaluate(x, r.data(), J.data());
+      for (int b = 0; b < kPoses; ++b) Ji.template middleCols<6>(6 * b) = Jb[b];
+      c += Correct(&r, &Ji);
+      // Fixed small sizes: Eigen's coefficient-wise product, far cheaper
+      // here than its blocked GEMM (rankUpdate) on an 8 x 6 matrix.
+      H->noalias() += Ji.transpose().lazyProduct(Ji);
+      g->noalias() += Ji.transpose() * r;
+    }
+    return c;
+  }
+
+ private:
+  template <std::size_t... B>
+  static std::array<PoseEvaluation, kPoses> MakePoses(double const* const* parameters, std::index_sequence<B...>) {
+    return {PoseEvaluation(parameters[B])...};
+  }
+
+  double Cost(const PoseEvaluation* x) const {
+    double c = 0.0;
+    Eigen::Matrix<double, kN, 1> r;
+    for (const Member& m : members_) {
+      m.Evaluate(x, r.data(), nullptr);
+      const double s = r.squaredNorm();
+      if (loss_ == nullptr) {
+        c += s;
+      } else {
+        double rho[3];
+        loss_->Evaluate(s, rho);
+        c += rho[0];
+      }
+    }
+    return c;
+  }
+
+  // Ceres' Corrector on one member; returns rho(s).
+  double Correct(Eigen::Matrix<double, kN, 1>* r, Eigen::Matrix<double, kN, kD>* J) const {
+    const double s = r->squaredNorm();
+    if (loss_ == nullptr) return s;
+    double rho[3];
+    loss_->Evaluate(s, rho);
+    const double sqrt_rho1 = std::sqrt(rho[1]);
+    if (s == 0.0 || rho[2] <= 0.0) {
+      *r *= sqrt_rho1;
+      *J *= sqrt_rho1;
+      return rho[0];
+    }
+    const double D = 1.0 + 2.0 * s * rho[2] / rho[1];
+    const double alpha = 1.0 - std::sqrt(D);
+    const Eigen::Matrix<double, 1, kD> rtJ = r->transpose() * *J;
+    *J = sqrt_rho1 * (*J - (alpha / s) * *r * rtJ);
+    *r *= sqrt_rho1 / (1.0 - alpha);
+    return rho[0];
+  }
+
+  std::vector<Member> members_;
+  const ceres::LossFunction* loss_;
+};
+
+}  // namespace pdlvo

@@ -1,0 +1,172 @@
+#include "factors/square_root_batch.h"
+
+#include <ceres/crs_matrix.h>
+#include <ceres/problem.h>
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "core/pose_manifold.h"
+#include "factors/loss_factory.h"
+#include "testing/photometric_fixture.h"
+
+namespace pdlvo {
+namespace {
+
+using testing::RandomMotion;
+using testing::RandomObservation;
+using testing::TestScene;
+
+std::vector<PhotometricObservation<8>> Observations(std::mt19937& rng, const TestScene& scene,
+                                                    const Eigen::Isometry3d& T, int count) {
+  std::vector<PhotometricObservation<8>> out;
+  // Same camera or the next one (adjacent cameras overlap).
+  for (int i = 0; i < count; ++i)
+    out.push_back(RandomObservation<8>(rng, scene, i % 5, (i + i / 5 % 2) % 5, T, DsoPattern8()));
+  return out;
+}
+
+// What Ceres' solver sees of a problem: cost, gradient and Gauss-Newton
+// matrix J^T J, all in the tangent space of the manifold.
+struct System {
+  double cost = 0.0;
+  Eigen::VectorXd gradient;
+  Eigen::MatrixXd H;
+};
+
+System Evaluate(ceres::Problem& problem) {
+  System out;
+  std::vector<double> gradient;
+  ceres::CRSMatrix crs;
+  problem.Evaluate(ceres::Problem::EvaluateOptions(), &out.cost, nullptr, &gradient, &crs);
+  out.gradient = Eigen::Map<Eigen::VectorXd>(gradient.data(), gradient.size());
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+  for (int i = 0; i < crs.num_rows; ++i)
+    for (int k = crs.rows[i]; k < crs.rows[i + 1]; ++k) J(i, crs.cols[k]) = crs.values[k];
+  out.H = J.transpose() * J;
+  return out;
+}
+
+void ExpectSameSystem(const System& a, const System& b, const std::string& what) {
+  EXPECT_NEAR(a.cost, b.cost, 1e-12 * a.cost) << what;
+  ASSERT_EQ(a.gradient.size(), b.gradient.size()) << what;
+  EXPECT_LE((a.gradient - b.gradient).norm(), 1e-9 * a.gradient.norm()) << what;
+  EXPECT_LE((a.H - b.H).norm(), 1e-9 * a.H.norm()) << what;
+}
+
+ceres::Problem::Options NotOwning() {
+  ceres::Problem::Options options;
+  options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  return options;
+}
+
+// One batch gives Ceres the cost, gradient and Gauss-Newton matrix of one
+// Ceres block per observation with the loss attached, for every loss.
+TEST(SquareRootBatch, TrackingSystemEqualsOneBlockPerObservationForEveryLoss) {
+  const TestScene scene;
+  std::mt19937 rng(3);
+  const Eigen::Isometry3d T = RandomMotion(rng);
+  const auto observations = Observations(rng, scene, T, 40);
+  // A little off the pose the points were made from; host intensities are
+  // random, so the residuals span the quadratic and the robust zones.
+  const auto x0 = PoseToVector(T * SE3Exp((Vector6d() << 0.01, -0.02, 0.01, 0.004, -0.003, 0.002).finished()));
+  std::vector<TrackingResidual<8>> members(observations.begin(), observations.end());
+  PoseManifold manifold;
+  for (const std::string& name : LossNames()) {
+    const auto loss = MakeLoss(name, 9.0, 8);
+    auto x = x0, y = x0;
+    ceres::Problem per_block(NotOwning()), batched(NotOwning());
+    per_block.AddParameterBlock(x.data(), 7, &manifold);
+    for (const auto& obs : observations)
+      per_block.AddResidualBlock(MakeTrackingFactor<8>(obs).release(), loss.get(), x.data());
+    batched.AddParameterBlock(y.data(), 7, &manifold);
+    batched.AddResidualBlock(new SquareRootBatch<TrackingResidual<8>>(members, loss.get()), nullptr, y.data());
+    const System a = Evaluate(per_block), b = Evaluate(batched);
+    ExpectSameSystem(a, b, name);
+    // The loss really acts on these residuals (not all in the quadratic zone).
+    if (name != "trivial") {
+      ceres::Problem plain(NotOwning());
+      auto z = x0;
+      plain.AddParameterBlock(z.data(), 7, &manifold);
+      for (const auto& obs : observations) plain.AddResidualBlock(MakeTrackingFactor<8>(obs).release(), nullptr, z.data());
+      EXPECT_LT(a.cost, 0.5 * Evaluate(plain).cost) << name;
+    }
+  }
+}
+
+// The BA form, with the host pose held constant as the gauge keyframe is:
+// the batch must serve the free block alone.
+TEST(SquareRootBatch, BASystemEqualsOneBlockPerObservationAlsoWithAConstantBlock) {
+  const TestScene scene;
+  std::mt19937 rng(4);
+  const Eigen::Isometry3d T = RandomMotion(rng);
+  const auto observations = Observations(rng, scene, T, 30);
+  const Eigen::Isometry3d T_w_bk = testing::RandomPose(rng, 2.0);
+  const auto xk0 = PoseToVector(T_w_bk);
+  const auto xf0 = PoseToVector(T_w_bk * T.inverse() * SE3Exp((Vector6d() << 0.02, 0, -0.01, 0, 0.003, 0).finished()));
+  std::vector<BAResidual<8>> members(observations.begin(), observations.end());
+  PoseManifold manifold;
+  const auto loss = MakeLoss("huber", 9.0, 8);
+  for (const bool host_constant : {false, true}) {
+    auto xk = xk0, xf = xf0, yk = xk0, yf = xf0;
+    ceres::Problem per_block(NotOwning()), batched(NotOwning());
+    per_block.AddParameterBlock(xk.data(), 7, &manifold);
+    per_block.AddParameterBlock(xf.data(), 7, &manifold);
+    for (const auto& obs : observations)
+      per_block.AddResidualBlock(MakeBAFactor<8>(obs).release(), loss.get(), xk.data(), xf.data());
+    batched.AddParameterBlock(yk.data(), 7, &manifold);
+    batched.AddParameterBlock(yf.data(), 7, &manifold);
+    batched.AddResidualBlock(new SquareRootBatch<BAResidual<8>>(members, loss.get()), nullptr, yk.data(), yf.data());
+    if (host_constant) {
+      per_block.SetParameterBlockConstant(xk.data());
+      batched.SetParameterBlockConstant(yk.data());
+    }
+    const System a = Evaluate(per_block), b = Evaluate(batched);
+    ASSERT_EQ(a.gradient.size(), 12);  // a constant block's entries are zero
+    ExpectSameSystem(a, b, host_constant ? "host constant" : "both free");
+  }
+}
+
+// Without a loss the system is the plain least-squares one.
+TEST(SquareRootBatch, WithoutLossIsPlainLeastSquares) {
+  const TestScene scene;
+  std::mt19937 rng(5);
+  const Eigen::Isometry3d T = RandomMotion(rng);
+  const auto observations = Observations(rng, scene, T, 12);
+  std::vector<TrackingResidual<8>> members(observations.begin(), observations.end());
+  auto x = PoseToVector(T), y = x;
+  PoseManifold manifold;
+  ceres::Problem per_block(NotOwning()), batched(NotOwning());
+  per_block.AddParameterBlock(x.data(), 7, &manifold);
+  for (const auto& obs : observations) per_block.AddResidualBlock(MakeTrackingFactor<8>(obs).release(), nullptr, x.data());
+  batched.AddParameterBlock(y.data(), 7, &manifold);
+  batched.AddResidualBlock(new SquareRootBatch<TrackingResidual<8>>(members, nullptr), nullptr, y.data());
+  ExpectSameSystem(Evaluate(per_block), Evaluate(batched), "no loss");
+}
+
+// Candidate steps are judged by the residual-only evaluation: its norm is
+// the same cost.
+TEST(SquareRootBatch, ResidualsWithoutJacobiansCarryTheSameCost) {
+  const TestScene scene;
+  std::mt19937 rng(6);
+  const Eigen::Isometry3d T = RandomMotion(rng);
+  const auto observations = Observations(rng, scene, T, 20);
+  const auto loss = MakeLoss("cauchy", 9.0, 8);
+  const SquareRootBatch<TrackingResidual<8>> batch(
+      std::vector<TrackingResidual<8>>(observations.begin(), observations.end()), loss.get());
+  ASSERT_EQ(batch.num_residuals(), 7);
+  ASSERT_EQ(batch.num_members(), 20);
+  const auto x = PoseToVector(T * SE3Exp((Vector6d() << 0.03, 0, 0, 0, 0.01, 0).finished()));
+  const double* params[1] = {x.data()};
+  Eigen::Matrix<double, 7, 1> r_only, r_full;
+  Eigen::Matrix<double, 7, 7, Eigen::RowMajor> J;
+  double* jac[1] = {J.data()};
+  ASSERT_TRUE(batch.Evaluate(params, r_only.data(), nullptr));
+  ASSERT_TRUE(batch.Evaluate(params, r_full.data(), jac));
+  EXPECT_NEAR(r_only.squaredNorm(), r_full.squaredNorm(), 1e-12 * r_full.squaredNorm());
+  EXPECT_GT(r_full.squaredNorm(), 0.0);
+}
+
+}  // namespace
+}  // namespace pdlvo
