@@ -1,11 +1,22 @@
 #include "core/yaml_util.h"
 
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 namespace pdlvo {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string RangeText(const std::string& min, const std::string& max, bool unbounded_above) {
+  return unbounded_above ? "must be at least " + min : "must be within [" + min + ", " + max + "]";
+}
+
+}  // namespace
 
 YAML::Node LoadYamlFile(const std::string& path) {
   std::error_code error;
@@ -88,6 +99,42 @@ bool StrictYamlMap::GetBool(const std::string& key, bool default_value) {
   }
 }
 
+double StrictYamlMap::GetDoubleInRange(const std::string& key, double default_value, double min, double max) {
+  const double v = GetDouble(key, default_value);
+  if (v < min || v > max)
+    Fail(key, RangeText(ExactNumberText(min), ExactNumberText(max), max == kInf) + " (is " + ExactNumberText(v) + ")");
+  return v;
+}
+
+int StrictYamlMap::GetIntInRange(const std::string& key, int default_value, int min, int max) {
+  const int v = GetInt(key, default_value);
+  if (v < min || v > max)
+    Fail(key, RangeText(std::to_string(min), std::to_string(max), max == std::numeric_limits<int>::max()) + " (is " +
+                  std::to_string(v) + ")");
+  return v;
+}
+
+double StrictYamlMap::GetPositiveDouble(const std::string& key, double default_value) {
+  const double v = GetDouble(key, default_value);
+  if (!(v > 0.0)) Fail(key, "must be positive (is " + ExactNumberText(v) + ")");
+  return v;
+}
+
+std::vector<int> StrictYamlMap::GetInts(const std::string& key, const std::vector<int>& default_value) {
+  if (!Has(key)) return default_value;
+  const YAML::Node value = Required(key);
+  if (!value.IsSequence()) Fail(key, "is not a list of integers (e.g. [0, 2])");
+  std::vector<int> out;
+  for (const YAML::Node& item : value) {
+    try {
+      out.push_back(item.as<int>());
+    } catch (const YAML::Exception&) {
+      Fail(key, "holds a value that is not an integer");
+    }
+  }
+  return out;
+}
+
 std::vector<double> StrictYamlMap::GetDoubles(const std::string& key, int count) {
   const YAML::Node value = Required(key);
   if (!value.IsSequence()) throw InputError(where_ + ": key '" + key + "' is not a list of numbers");
@@ -118,6 +165,16 @@ void StrictYamlMap::RejectUnknownKeys() const {
     if (!used_.count(key)) unknown += (unknown.empty() ? "'" : ", '") + key + "'";
   }
   if (!unknown.empty()) throw InputError(where_ + ": unknown key(s) " + unknown);
+}
+
+void StrictYamlMap::Fail(const std::string& key, const std::string& problem) const {
+  throw InputError(where_ + ": key '" + key + "' " + problem);
+}
+
+std::string ExactNumberText(double value) {
+  char text[32];
+  const std::to_chars_result end = std::to_chars(text, text + sizeof(text), value);
+  return std::string(text, end.ptr);
 }
 
 }  // namespace pdlvo

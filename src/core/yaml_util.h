@@ -30,6 +30,13 @@ class StrictYamlMap {
   std::string GetString(const std::string& key);
   std::string GetString(const std::string& key, const std::string& default_value);
   bool GetBool(const std::string& key, bool default_value);
+  // Within [min, max]; else an error naming the key and the limits.
+  double GetDoubleInRange(const std::string& key, double default_value, double min, double max);
+  int GetIntInRange(const std::string& key, int default_value, int min, int max);
+  // Positive (and finite).
+  double GetPositiveDouble(const std::string& key, double default_value);
+  // A flat sequence of integers (possibly empty: `[]`).
+  std::vector<int> GetInts(const std::string& key, const std::vector<int>& default_value);
   // A flat sequence of `count` finite numbers (count < 0: any length).
   std::vector<double> GetDoubles(const std::string& key, int count = -1);
   // The raw node of a key (marks it as used); an error if missing.
@@ -38,6 +45,9 @@ class StrictYamlMap {
   // Raises InputError listing the keys that were never asked for.
   void RejectUnknownKeys() const;
 
+  // Raises "<where>: key '<key>' <problem>", for checks the getters cannot make.
+  [[noreturn]] void Fail(const std::string& key, const std::string& problem) const;
+
  private:
   YAML::Node Required(const std::string& key);
 
@@ -45,5 +55,9 @@ class StrictYamlMap {
   std::string where_;
   std::set<std::string> used_;
 };
+
+// The shortest decimal text that reads back as exactly `value` (e.g. 0.1, 25,
+// 1e-08), for files that people read and programs must reproduce.
+std::string ExactNumberText(double value);
 
 }  // namespace pdlvo

@@ -3,6 +3,7 @@ add_library(pdlvo_odometry
   frontend/point_selector.cc
   frontend/depth_evaluation.cc
   odometry.cc
+  odometry_config.cc
 )
 target_include_directories(pdlvo_odometry PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(pdlvo_odometry PUBLIC pdlvo_problems pdlvo_core)
