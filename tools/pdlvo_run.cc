@@ -126,8 +126,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, stop_requested ? "\npdlvo_run: stopped by a signal; writing the outputs\n" : "\n");
     std::fclose(timing);
     pdlvo::Trajectory keyframes;
-    for (const pdlvo::KeyframePose& k : odometry.Keyframes()) keyframes.push_back({k.timestamp, k.T_w_b});
-    std::sort(keyframes.begin(), keyframes.end(), [](const auto& a, const auto& b) { return a.t < b.t; });
+    for (const pdlvo::Keyframe& k : odometry.Keyframes()) keyframes.push_back({k.timestamp, k.T_w_b});
     pdlvo::WriteTumTrajectory((fs::path(FLAGS_out) / "keyframes.tum").string(), keyframes);
 
     pdlvo::JsonObjectWriter json;

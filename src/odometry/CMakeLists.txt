@@ -4,6 +4,7 @@ add_library(pdlvo_odometry
   frontend/depth_evaluation.cc
   odometry.cc
   odometry_config.cc
+  keyframe_map.cc
 )
 target_include_directories(pdlvo_odometry PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(pdlvo_odometry PUBLIC pdlvo_problems pdlvo_core)

@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 
+#include "core/image_sampler.h"
+
 namespace pdlvo {
 namespace {
 
@@ -12,6 +14,20 @@ double Millis(std::chrono::steady_clock::time_point since) {
 }
 
 double AngleDeg(const Eigen::Isometry3d& T) { return SO3Log(Eigen::Matrix3d(T.linear())).norm() * 180.0 / M_PI; }
+
+// The points in the body frame, with the intensity of their host image.
+std::vector<KeyframePoint> BodyPoints(const std::vector<DepthPoint>& points, const std::vector<ImageF>& images,
+                                      const Rig& rig) {
+  std::vector<KeyframePoint> out;
+  out.reserve(points.size());
+  for (const DepthPoint& point : points) {
+    const RigCamera& camera = rig.cameras[point.camera];
+    const Eigen::Vector3d p_b = camera.T_cam_body.inverse() * camera.intrinsics.Unproject(point.pixel, point.depth);
+    const ImageSampler image(images[point.camera]);
+    out.push_back({p_b.cast<float>(), static_cast<float>(image(point.pixel.x(), point.pixel.y()))});
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -36,11 +52,9 @@ void Odometry::MakeKeyframe(const Frame& frame, const std::vector<ImagePyramid>&
   const auto projections = ProjectScan(frame.scan, rig_, options_.projection);
   const std::vector<DepthPoint> points = SelectPoints(images, rig_, projections, options_.selection);
   result->frontend_ms = Millis(start);
+  keyframes_.push_back({frame.index, frame.timestamp, T_w_b, BodyPoints(points, images, rig_)});
   Eigen::Isometry3d pose = T_w_b;
-  if (restart_window) {
-    for (const WindowKeyframe& k : window_.keyframes()) marginalized_.push_back({k.id, 0.0, PoseFromArray(k.T_w_b.data())});
-    window_ = WindowBA(rig_, options_.ba);
-  }
+  if (restart_window) window_ = WindowBA(rig_, options_.ba);
   if (options_.run_ba) {
     const auto ba_start = std::chrono::steady_clock::now();
     WindowKeyframe k;
@@ -52,17 +66,14 @@ void Odometry::MakeKeyframe(const Frame& frame, const std::vector<ImagePyramid>&
     for (std::size_t i = 0; i < points.size(); i += stride) k.points.push_back(points[i]);
     window_.AddKeyframe(std::move(k));
     if (window_.keyframes().size() >= 2) window_.Optimize();
-    while (static_cast<int>(window_.keyframes().size()) > options_.window_size) {
-      const WindowKeyframe& oldest = window_.keyframes().front();
-      marginalized_.push_back({oldest.id, 0.0, PoseFromArray(oldest.T_w_b.data())});
-      window_.Marginalize(oldest.id);
-    }
-    pose = PoseFromArray(window_.keyframes().back().T_w_b.data());
+    UpdateKeyframePoses();
+    while (static_cast<int>(window_.keyframes().size()) > options_.window_size)
+      window_.Marginalize(window_.keyframes().front().id);
+    pose = keyframes_.back().T_w_b;
     result->ba_ms = Millis(ba_start);
   }
   tracker_.SetKeyframe(pyramids, points);
   keyframe_id_ = frame.index;
-  keyframe_stamps_.emplace_back(frame.index, frame.timestamp);
   T_w_kf_ = pose;
   T_cur_kf_last_ = Eigen::Isometry3d::Identity();
   frames_since_keyframe_ = 0;
@@ -113,14 +124,15 @@ FrameResult Odometry::Process(const Frame& frame) {
   return result;
 }
 
-std::vector<KeyframePose> Odometry::Keyframes() const {
-  std::vector<KeyframePose> out = marginalized_;
-  for (const WindowKeyframe& k : window_.keyframes()) out.push_back({k.id, 0.0, PoseFromArray(k.T_w_b.data())});
-  for (KeyframePose& k : out) {
-    for (const auto& [index, t] : keyframe_stamps_)
-      if (index == k.index) k.timestamp = t;
+void Odometry::UpdateKeyframePoses() {
+  // The window holds the newest keyframes, so search from the back.
+  for (const WindowKeyframe& k : window_.keyframes()) {
+    for (auto it = keyframes_.rbegin(); it != keyframes_.rend(); ++it) {
+      if (it->index != k.id) continue;
+      it->T_w_b = PoseFromArray(k.T_w_b.data());
+      break;
+    }
   }
-  return out;
 }
 
 }  // namespace pdlvo

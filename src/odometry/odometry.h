@@ -55,10 +55,19 @@ struct FrameResult {
   double track_ms = 0.0, frontend_ms = 0.0, ba_ms = 0.0;
 };
 
-struct KeyframePose {
-  int index;
+// A point a keyframe selected, for the map: its position in the keyframe's
+// body frame (from the LiDAR depth) and the keyframe image's intensity there.
+// Floats keep it at 16 bytes (about 32 KB for a keyframe's 2000 points).
+struct KeyframePoint {
+  Eigen::Vector3f p_b;
+  float intensity;
+};
+
+struct Keyframe {
+  int index;         // frame index
   double timestamp;
-  Eigen::Isometry3d T_w_b;
+  Eigen::Isometry3d T_w_b;  // the window BA's latest estimate; final once marginalised
+  std::vector<KeyframePoint> points;
 };
 
 class Odometry {
@@ -67,13 +76,15 @@ class Odometry {
 
   FrameResult Process(const Frame& frame);
 
-  // Final poses of every keyframe made so far (those in the window as the
-  // BA left them).
-  std::vector<KeyframePose> Keyframes() const;
+  // Every keyframe made so far, oldest first (those in the window as the BA
+  // left them).
+  const std::vector<Keyframe>& Keyframes() const { return keyframes_; }
 
  private:
   void MakeKeyframe(const Frame& frame, const std::vector<ImagePyramid>& pyramids, const Eigen::Isometry3d& T_w_b,
                     bool restart_window, FrameResult* result);
+  // Copies the window's poses into keyframes_.
+  void UpdateKeyframePoses();
 
   Rig rig_;
   OdometryOptions options_;
@@ -85,8 +96,7 @@ class Odometry {
   Eigen::Isometry3d velocity_ = Eigen::Isometry3d::Identity();       // T_cur_prev of the previous step
   int frames_since_keyframe_ = 0;
   double last_rmse_ = 0.0;  // of the previous successful track
-  std::vector<KeyframePose> marginalized_;              // keyframes that left the window
-  std::vector<std::pair<int, double>> keyframe_stamps_;  // (frame index, timestamp) of every keyframe
+  std::vector<Keyframe> keyframes_;
 };
 
 }  // namespace pdlvo

@@ -2,3 +2,4 @@ pdlvo_add_gtest(test_frontend SOURCES test_frontend.cc LIBS pdlvo_odometry pdlvo
 pdlvo_add_gtest(test_odometry SOURCES test_odometry.cc LIBS pdlvo_odometry pdlvo_synthetic)
 add_dependencies(test_odometry pdlvo_run pdlvo_eval)
 pdlvo_add_gtest(test_odometry_config SOURCES test_odometry_config.cc LIBS pdlvo_odometry)
+pdlvo_add_gtest(test_keyframe_map SOURCES test_keyframe_map.cc LIBS pdlvo_odometry pdlvo_synthetic)
