@@ -5,6 +5,8 @@ add_library(pdlvo_odometry
   odometry.cc
   odometry_config.cc
   keyframe_map.cc
+  trajectory_evaluation.cc
+  trajectory_plot.cc
 )
 target_include_directories(pdlvo_odometry PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(pdlvo_odometry PUBLIC pdlvo_problems pdlvo_core)
