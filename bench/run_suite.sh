@@ -23,7 +23,7 @@ for scenario in data/scenarios/*.yaml; do
   ./build/bin/pdlvo_run --sequence="$seq" --out="$work/$name/ours" > /dev/null 2>&1 || true
   ./build/bin/pdlvo_run --sequence="$seq" --out="$work/$name/nocfdv" --cross_view=false > /dev/null 2>&1 || true
   ./build/bin/pdlvo_run --sequence="$seq" --out="$work/$name/mono" --cameras=$front > /dev/null 2>&1 || true
-  row="| $name | $(metric "$work/$name/ours/metrics.json" "%.1f" path_length_m) | $frames"
+  row="| $name | $(metric "$work/$name/ours/metrics.json" "%.1f" gt_path_length_m) | $frames"
   for mode in ours nocfdv mono; do
     if [[ -f "$work/$name/$mode/metrics.json" ]]; then
       row="$row | $(metric "$work/$name/$mode/metrics.json" "%.3f (%.2f%%)" ate_rmse_m ate_percent)"

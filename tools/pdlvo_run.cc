@@ -4,25 +4,33 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <limits>
+#include <optional>
 
 #include "core/errors.h"
 #include "core/json_writer.h"
 #include "core/sequence.h"
-#include "core/trajectory_association.h"
 #include "core/trajectory_io.h"
-#include "core/trajectory_metrics.h"
+#include "odometry/keyframe_map.h"
 #include "odometry/odometry.h"
+#include "odometry/odometry_config.h"
+#include "odometry/trajectory_evaluation.h"
+#include "odometry/trajectory_plot.h"
 #include "synthetic/scenario.h"
 #include "synthetic/synthesizer.h"
 #include "tool_common.h"
 
 DEFINE_string(sequence, "", "pdlvo sequence folder. Default: a built-in campus_day sequence (60 frames at half "
                             "size), rendered once into <out>/default_sequence.");
-DEFINE_string(out, "pdlvo_out", "Output folder: trajectory.tum, keyframes.tum, metrics.json, timing.csv.");
+DEFINE_string(out, "pdlvo_out", "Output folder: trajectory.tum, keyframes.tum, map.pcd, trajectory.png,\n"
+                                "metrics.json, timing.csv, config_effective.yaml.");
+DEFINE_string(config, "", "YAML file of odometry options (schema: README, src/odometry/odometry_config.h).\n"
+                          "Flags given on the command line override it.");
 DEFINE_string(cameras, "all", "Cameras to use: all, or a list such as 4 (the forward camera alone).");
 DEFINE_bool(cross_view, true, "Track with all keyframe-camera x current-camera pairs (false: same camera only).");
 DEFINE_int32(start_frame, 0, "First frame (0-based row of frames.csv).");
@@ -35,10 +43,17 @@ namespace fs = std::filesystem;
 
 namespace {
 
+constexpr double kRpeDeltaS = 1.0;          // RPE between poses this far apart (seconds)
+constexpr double kProgressPeriodS = 0.5;    // the progress line is redrawn at most this often
+
 // Set by SIGINT/SIGTERM: the run finishes the current frame, writes its
 // outputs and exits cleanly (a signal handler can only reach such a flag).
 volatile std::sig_atomic_t stop_requested = 0;
 extern "C" void RequestStop(int) { stop_requested = 1; }
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
 
 std::string DefaultSequence(const std::string& out) {
   const std::string dir = (fs::path(out) / "default_sequence").string();
@@ -63,43 +78,105 @@ double Median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+// `source` names where the list came from, for the error message.
+void CheckCameras(const std::vector<int>& cameras, const pdlvo::Rig& rig, const std::string& source) {
+  for (std::size_t i = 0; i < cameras.size(); ++i) {
+    if (cameras[i] < 0 || cameras[i] >= rig.num_cameras())
+      throw pdlvo::InputError(source + ": " + std::to_string(cameras[i]) + " is not a camera of the rig (0.." +
+                              std::to_string(rig.num_cameras() - 1) + ")");
+    if (std::count(cameras.begin(), cameras.end(), cameras[i]) > 1)
+      throw pdlvo::InputError(source + ": camera " + std::to_string(cameras[i]) + " is listed twice");
+  }
+}
+
+// Built-in defaults, then --config, then the flags given on the command line.
+pdlvo::OdometryOptions EffectiveOptions(const pdlvo::Rig& rig) {
+  using pdlvo::tools::FlagWasGiven;
+  pdlvo::OdometryOptions options =
+      FLAGS_config.empty() ? pdlvo::OdometryOptions() : pdlvo::ReadOdometryConfig(FLAGS_config);
+  CheckCameras(options.tracking.cameras, rig, FLAGS_config + ": tracking: key 'cameras'");
+  if (FlagWasGiven("cameras")) {
+    options.tracking.cameras.clear();
+    if (FLAGS_cameras != "all") options.tracking.cameras = pdlvo::tools::ParseIntList(FLAGS_cameras, "cameras");
+    CheckCameras(options.tracking.cameras, rig, "--cameras");
+  }
+  if (FlagWasGiven("cross_view")) options.tracking.cross_view = FLAGS_cross_view;
+  if (FlagWasGiven("ba")) options.run_ba = FLAGS_ba;
+  if (FlagWasGiven("good_rmse_factor")) {
+    if (!(FLAGS_good_rmse_factor > 0.0) || !std::isfinite(FLAGS_good_rmse_factor))
+      throw pdlvo::InputError("--good_rmse_factor must be positive");
+    options.good_rmse_factor = FLAGS_good_rmse_factor;
+  }
+  return options;
+}
+
+// ", ATE 0.0123 m" while the ATE is defined, else "".
+std::string AteText(const std::optional<pdlvo::AteEvaluation>& ate) {
+  if (!ate) return "";
+  char text[64];
+  std::snprintf(text, sizeof(text), ", ATE %.4f m", ate->ape.stats.rmse);
+  return text;
+}
+
+// The progress line on stderr, redrawn in place at most every kProgressPeriodS.
+class ProgressLine {
+ public:
+  explicit ProgressLine(int total) : total_(total), start_(std::chrono::steady_clock::now()) {}
+
+  bool Due(int done) const { return done == total_ || !printed_ || Seconds(last_) >= kProgressPeriodS; }
+
+  void Print(int done, int tracked, const std::string& ate_text) {
+    const double elapsed = Seconds(start_);
+    std::fprintf(stderr, "\rpdlvo_run: frame %d/%d (%d tracked), %.1f frames/s, ETA %.0f s%s      ", done, total_,
+                 tracked, done / elapsed, (total_ - done) * elapsed / done, ate_text.c_str());
+    std::fflush(stderr);
+    last_ = std::chrono::steady_clock::now();
+    printed_ = true;
+  }
+
+ private:
+  int total_;
+  std::chrono::steady_clock::time_point start_, last_;
+  bool printed_ = false;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
   pdlvo::tools::ParseFlags(&argc, &argv,
-                           "pdlvo_run [--sequence=DIR] [--out=DIR] [--cameras=all|0,2,..] [--cross_view=true|false]\n"
-                           "          [--start_frame=N] [--max_frames=N] [--ba=true|false]\n"
-                           "Runs the panoramic LiDAR-assisted direct odometry and writes T_w_body of every frame to\n"
-                           "<out>/trajectory.tum (flushed frame by frame), the keyframes to keyframes.tum and the\n"
-                           "figures (with the ATE when the sequence has ground truth) to metrics.json.",
+                           "pdlvo_run [--sequence=DIR] [--out=DIR] [--config=FILE] [--cameras=all|0,2,..]\n"
+                           "          [--cross_view=true|false] [--start_frame=N] [--max_frames=N] [--ba=true|false]\n"
+                           "Runs the panoramic LiDAR-assisted direct odometry and writes, into --out: T_w_body\n"
+                           "of every frame (trajectory.tum, flushed frame by frame), the keyframes (keyframes.tum),\n"
+                           "their points in the world frame (map.pcd), a top view (trajectory.png), the figures\n"
+                           "with the ATE and RPE when the sequence has ground truth (metrics.json), per-frame\n"
+                           "timing (timing.csv) and every option used (config_effective.yaml, a valid --config).",
                            __FILE__);
   return pdlvo::tools::RunTool("pdlvo_run", [] {
     fs::create_directories(FLAGS_out);
     const std::string sequence = FLAGS_sequence.empty() ? DefaultSequence(FLAGS_out) : FLAGS_sequence;
     const pdlvo::SequenceReader reader(sequence);
-    pdlvo::OdometryOptions options;
-    options.tracking.cross_view = FLAGS_cross_view;
-    options.run_ba = FLAGS_ba;
-    options.good_rmse_factor = FLAGS_good_rmse_factor;
-    if (FLAGS_cameras != "all") {
-      options.tracking.cameras = pdlvo::tools::ParseIntList(FLAGS_cameras, "cameras");
-      for (int c : options.tracking.cameras)
-        if (c < 0 || c >= reader.rig().num_cameras())
-          throw pdlvo::InputError("--cameras: " + std::to_string(c) + " is not a camera of the rig");
-    }
+    const pdlvo::OdometryOptions options = EffectiveOptions(reader.rig());
     if (FLAGS_start_frame < 0 || FLAGS_start_frame >= reader.num_frames())
       throw pdlvo::InputError("--start_frame must be within 0.." + std::to_string(reader.num_frames() - 1));
     const int end = FLAGS_max_frames > 0 ? std::min(reader.num_frames(), FLAGS_start_frame + FLAGS_max_frames)
                                          : reader.num_frames();
+    const fs::path out(FLAGS_out);
+    pdlvo::WriteOdometryConfig(options, (out / "config_effective.yaml").string(),
+                               "Every option of a pdlvo_run; the same run again:\npdlvo_run --config=<this file> "
+                               "--sequence=" + sequence + " --start_frame=" + std::to_string(FLAGS_start_frame) +
+                                   " --max_frames=" + std::to_string(end - FLAGS_start_frame));
     pdlvo::Odometry odometry(reader.rig(), options);
-    pdlvo::TumTrajectoryWriter trajectory_writer((fs::path(FLAGS_out) / "trajectory.tum").string());
-    const std::string timing_path = (fs::path(FLAGS_out) / "timing.csv").string();
+    pdlvo::TumTrajectoryWriter trajectory_writer((out / "trajectory.tum").string());
+    const std::string timing_path = (out / "timing.csv").string();
     std::FILE* timing = std::fopen(timing_path.c_str(), "w");
     if (timing == nullptr) throw pdlvo::FileError(timing_path, "cannot open for writing");
     std::fprintf(timing, "index,timestamp,tracked,keyframe,track_ms,frontend_ms,ba_ms,frame_ms,rmse,inlier_fraction,guess\n");
+    const std::optional<pdlvo::Trajectory>& ground_truth = reader.ground_truth();
     pdlvo::Trajectory estimate;
     std::vector<double> track_ms, ba_ms, frame_ms;
     int tracked = 0;
+    ProgressLine progress(end - FLAGS_start_frame);
     const auto run_start = std::chrono::steady_clock::now();
     std::signal(SIGINT, RequestStop);
     std::signal(SIGTERM, RequestStop);
@@ -107,7 +184,7 @@ int main(int argc, char** argv) {
       const pdlvo::Frame frame = reader.ReadFrame(i);
       const auto start = std::chrono::steady_clock::now();
       const pdlvo::FrameResult r = odometry.Process(frame);
-      frame_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+      frame_ms.push_back(1000.0 * Seconds(start));
       if (r.track_ms > 0) track_ms.push_back(r.track_ms);
       if (r.ba_ms > 0) ba_ms.push_back(r.ba_ms);
       tracked += r.tracked;
@@ -118,40 +195,63 @@ int main(int argc, char** argv) {
       const pdlvo::StampedPose pose{r.timestamp, r.T_w_b};
       trajectory_writer.Append(pose);
       estimate.push_back(pose);
-      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start).count();
-      const int done = i - FLAGS_start_frame + 1, total = end - FLAGS_start_frame;
-      std::fprintf(stderr, "\rpdlvo_run: frame %d/%d, %.1f frames/s, ETA %.0f s%s   ", done, total, done / elapsed,
-                   (total - done) * elapsed / done, r.tracked ? "" : " (lost)");
+      const int done = static_cast<int>(estimate.size());
+      if (progress.Due(done))
+        progress.Print(done, tracked, ground_truth ? AteText(pdlvo::EvaluateAte(*ground_truth, estimate)) : "");
     }
+    const double run_s = Seconds(run_start);
     std::fprintf(stderr, stop_requested ? "\npdlvo_run: stopped by a signal; writing the outputs\n" : "\n");
     std::fclose(timing);
+
     pdlvo::Trajectory keyframes;
     for (const pdlvo::Keyframe& k : odometry.Keyframes()) keyframes.push_back({k.timestamp, k.T_w_b});
-    pdlvo::WriteTumTrajectory((fs::path(FLAGS_out) / "keyframes.tum").string(), keyframes);
+    pdlvo::WriteTumTrajectory((out / "keyframes.tum").string(), keyframes);
+    const std::size_t map_points = pdlvo::WriteKeyframeMap(odometry.Keyframes(), (out / "map.pcd").string());
+    const std::optional<pdlvo::AteEvaluation> ate =
+        ground_truth ? pdlvo::EvaluateAte(*ground_truth, estimate) : std::nullopt;
+    pdlvo::WriteTrajectoryPlot(estimate, ate ? &*ate : nullptr, (out / "trajectory.png").string());
 
+    // N frames x the mean frame interval, against the wall time of the loop
+    // (reading and writing included): above 1 is faster than real time.
+    const double duration_s = estimate.size() >= 2 ? (estimate.back().t - estimate.front().t) * estimate.size() /
+                                                         (estimate.size() - 1.0)
+                                                   : std::numeric_limits<double>::quiet_NaN();
+    double mean_ms = 0.0;
+    for (double ms : frame_ms) mean_ms += ms / frame_ms.size();
     pdlvo::JsonObjectWriter json;
     json.AddInteger("frames", static_cast<int64_t>(estimate.size()));
     json.AddInteger("tracked_frames", tracked);
     json.AddInteger("keyframes", static_cast<int64_t>(keyframes.size()));
-    double mean_ms = 0.0;
-    for (double ms : frame_ms) mean_ms += ms / frame_ms.size();
-    std::printf("frames %zu, tracked %d, keyframes %zu, %.1f ms per frame (tracking median %.1f ms, BA median %.1f ms)\n",
-                estimate.size(), tracked, keyframes.size(), mean_ms, Median(track_ms), Median(ba_ms));
-    if (reader.ground_truth() && estimate.size() >= 3) {
-      const auto pairs = pdlvo::SelectPairs(*reader.ground_truth(), estimate,
-                                            pdlvo::AssociateByTime(*reader.ground_truth(), estimate));
-      const pdlvo::ApeResult ape = pdlvo::ComputeApe(pairs.ref, pairs.est, pdlvo::Alignment::kSE3);
-      std::printf("ATE (SE(3) aligned): rmse %.4f m = %.3f%% of %.2f m\n", ape.stats.rmse, ape.rmse_percent,
-                  ape.path_length_m);
-      json.AddNumber("path_length_m", ape.path_length_m);
-      json.AddNumber("ate_rmse_m", ape.stats.rmse);
-      json.AddNumber("ate_percent", ape.rmse_percent);
+    json.AddInteger("map_points", static_cast<int64_t>(map_points));
+    json.AddNumber("path_length_m", pdlvo::PathLength(estimate));
+    std::printf("pdlvo_run: %zu frames, %d tracked, %zu keyframes, %.1f ms per frame (tracking median %.1f ms, BA "
+                "median %.1f ms), %.2f x real time\n",
+                estimate.size(), tracked, keyframes.size(), mean_ms, Median(track_ms), Median(ba_ms),
+                duration_s / run_s);
+    if (ate) {
+      json.AddNumber("gt_path_length_m", ate->ape.path_length_m);
+      json.AddNumber("ate_rmse_m", ate->ape.stats.rmse);
+      json.AddNumber("ate_percent", ate->ape.rmse_percent);
+      std::printf("ATE (SE(3) aligned): rmse %.4f m = %.3f%% of %.2f m", ate->ape.stats.rmse, ate->ape.rmse_percent,
+                  ate->ape.path_length_m);
+      if (const std::optional<pdlvo::RpeOverTime> rpe = pdlvo::EvaluateRpeOverTime(ate->poses, kRpeDeltaS)) {
+        json.AddNumber("rpe_trans_rmse_m", rpe->rpe.stats.rmse);
+        json.AddNumber("rpe_delta_s", rpe->delta_s);
+        json.AddInteger("rpe_delta_frames", rpe->delta_frames);
+        std::printf("; RPE over %g s (%d frames): rmse %.4f m", rpe->delta_s, rpe->delta_frames, rpe->rpe.stats.rmse);
+      }
+      std::printf("\n");
+    } else if (ground_truth) {
+      std::printf("ATE: not defined (fewer than 3 poses with ground truth, or all on a line)\n");
     }
     json.AddNumber("tracking_ms_median", Median(track_ms));
     json.AddNumber("ba_ms_median", Median(ba_ms));
     json.AddNumber("frame_ms_mean", mean_ms);
-    json.WriteFile((fs::path(FLAGS_out) / "metrics.json").string());
-    std::printf("wrote %s/trajectory.tum, keyframes.tum, metrics.json\n", FLAGS_out.c_str());
+    json.AddNumber("realtime_factor", duration_s / run_s);
+    json.WriteFile((out / "metrics.json").string());
+    std::printf("wrote %s: trajectory.tum, keyframes.tum, map.pcd (%zu points), trajectory.png, metrics.json, "
+                "timing.csv, config_effective.yaml\n",
+                FLAGS_out.c_str(), map_points);
     return 0;
   });
 }

@@ -52,6 +52,8 @@ void ParseFlags(int* argc, char*** argv, const std::string& usage, const char* s
   }
 }
 
+bool FlagWasGiven(const char* name) { return !gflags::GetCommandLineFlagInfoOrDie(name).is_default; }
+
 int RunTool(const std::string& tool, const std::function<int()>& body) {
   try {
     return body();

@@ -12,6 +12,10 @@ namespace pdlvo::tools {
 // (exit 1). --help prints and exits 0.
 void ParseFlags(int* argc, char*** argv, const std::string& usage, const char* source_file);
 
+// True when the flag was given on the command line, even with its default
+// value (so that it wins over a config file).
+bool FlagWasGiven(const char* name);
+
 // Runs `body`, turning any exception into "<tool>: error: <message>" on one
 // line of stderr and exit status 1.
 int RunTool(const std::string& tool, const std::function<int()>& body);

@@ -7,7 +7,6 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <sstream>
 #include <string>
 
@@ -16,11 +15,13 @@
 #include "core/trajectory_association.h"
 #include "core/trajectory_io.h"
 #include "core/trajectory_metrics.h"
+#include "testing/flat_json.h"
 #include "testing/temp_dir.h"
 
 namespace pdlvo {
 namespace {
 
+using testing::ParseFlatJson;
 using testing::TempDir;
 
 const std::string kTool = PDLVO_BIN_DIR "/pdlvo_eval";
@@ -49,17 +50,6 @@ RunResult RunEval(const TempDir& dir, const std::string& args) {
   result.out = ReadText(dir.File("stdout"));
   result.err = ReadText(dir.File("stderr"));
   return result;
-}
-
-// The members of a flat JSON object: numbers as text, strings unquoted.
-std::map<std::string, std::string> ParseFlatJson(const std::string& text) {
-  std::map<std::string, std::string> members;
-  const std::regex member(R"re("([^"]+)"\s*:\s*("([^"]*)"|[^,\s}]+))re");
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), member);
-       it != std::sregex_iterator(); ++it) {
-    members[(*it)[1]] = (*it)[3].matched ? (*it)[3].str() : (*it)[2].str();
-  }
-  return members;
 }
 
 void ExpectOneErrorLine(const RunResult& result, const std::string& part) {

@@ -1,11 +1,28 @@
 #include "tool_common.h"
 
+#include <gflags/gflags.h>
 #include <gtest/gtest.h>
 
 #include "core/errors.h"
 
+DEFINE_bool(test_switch, true, "A flag for the tests.");
+DEFINE_int32(test_count, 3, "A flag for the tests.");
+
 namespace pdlvo::tools {
 namespace {
+
+TEST(ToolCommon, FlagWasGivenEvenWithTheDefaultValue) {
+  EXPECT_FALSE(FlagWasGiven("test_switch"));
+  EXPECT_FALSE(FlagWasGiven("test_count"));
+  char program[] = "t", given[] = "--test_switch=true";
+  char* args[] = {program, given, nullptr};
+  int argc = 2;
+  char** argv = args;
+  gflags::ParseCommandLineFlags(&argc, &argv, /*remove_flags=*/true);
+  EXPECT_TRUE(FLAGS_test_switch);
+  EXPECT_TRUE(FlagWasGiven("test_switch"));
+  EXPECT_FALSE(FlagWasGiven("test_count"));
+}
 
 TEST(ToolCommon, ParsesListsAndRejectsMalformedOnes) {
   EXPECT_EQ(ParseIntList("1,2,5", "cameras"), (std::vector<int>{1, 2, 5}));

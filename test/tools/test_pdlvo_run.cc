@@ -1,0 +1,197 @@
+// Runs the built pdlvo_run binary as a user would and checks its outputs.
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <pcl/io/pcd_io.h>
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/lidar_scan_io.h"
+#include "core/trajectory_io.h"
+#include "odometry/odometry_config.h"
+#include "synthetic/synthesizer.h"
+#include "testing/flat_json.h"
+#include "testing/temp_dir.h"
+
+namespace pdlvo {
+namespace {
+
+using testing::ParseFlatJson;
+using testing::TempDir;
+
+const std::string kTool = PDLVO_BIN_DIR "/pdlvo_run";
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// campus_day, 8 frames at half size.
+struct RenderedSequence {
+  RenderedSequence() {
+    synthetic::SynthesisOptions options;
+    options.frames = 8;
+    options.scale = 0.5;
+    synthetic::SynthesizeSequence(synthetic::ReadScenarioYaml(PDLVO_DATA_DIR "/scenarios/campus_day.yaml"),
+                                  dir.File("seq"), options);
+  }
+  TempDir dir;
+};
+
+// Rendered once for all tests.
+std::string Sequence() {
+  static const RenderedSequence rendered;
+  return rendered.dir.File("seq");
+}
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+// pdlvo_run with `args`, its output folder `dir`/o.
+RunResult RunTool(const TempDir& dir, const std::string& args) {
+  const std::string command = "'" + kTool + "' --out='" + dir.File("o") + "' " + args + " >'" + dir.File("stdout") +
+                              "' 2>'" + dir.File("stderr") + "'";
+  const int status = std::system(command.c_str());
+  RunResult result;
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  result.out = ReadText(dir.File("stdout"));
+  result.err = ReadText(dir.File("stderr"));
+  return result;
+}
+
+TEST(PdlvoRun, WritesEveryOutput) {
+  TempDir dir;
+  const RunResult run = RunTool(dir, "--sequence=" + Sequence() + " --max_frames=6");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  // Progress redrawn in place, then the summary.
+  EXPECT_NE(run.err.find("\rpdlvo_run: frame 6/6 (6 tracked)"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("frames/s, ETA"), std::string::npos) << run.err;
+  EXPECT_NE(run.out.find("6 frames, 6 tracked"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("ATE (SE(3) aligned)"), std::string::npos) << run.out;
+
+  const auto metrics = ParseFlatJson(ReadText(dir.File("o/metrics.json")));
+  for (const char* key : {"frames", "tracked_frames", "keyframes", "map_points", "path_length_m", "gt_path_length_m",
+                          "ate_rmse_m", "ate_percent", "rpe_trans_rmse_m", "rpe_delta_s", "rpe_delta_frames",
+                          "tracking_ms_median", "ba_ms_median", "frame_ms_mean", "realtime_factor"}) {
+    EXPECT_EQ(metrics.count(key), 1u) << key;
+  }
+  EXPECT_EQ(metrics.at("frames"), "6");
+  EXPECT_EQ(metrics.at("rpe_delta_s"), "1");
+  EXPECT_EQ(metrics.at("rpe_delta_frames"), "5");  // campus_day runs at 5 frames/s
+  EXPECT_LT(std::stod(metrics.at("ate_rmse_m")), 0.05);
+  EXPECT_GT(std::stod(metrics.at("realtime_factor")), 0.0);
+  EXPECT_NEAR(std::stod(metrics.at("path_length_m")), std::stod(metrics.at("gt_path_length_m")), 0.05);
+
+  const Trajectory keyframes = ReadTumTrajectory(dir.File("o/keyframes.tum"));
+  EXPECT_EQ(std::to_string(keyframes.size()), metrics.at("keyframes"));
+  const LidarScan map = ReadPcdScan(dir.File("o/map.pcd"));
+  EXPECT_GT(map.size(), 500u);
+  EXPECT_EQ(std::to_string(map.size()), metrics.at("map_points"));
+  pcl::PointCloud<pcl::PointXYZI> pcl_map;
+  ASSERT_EQ(pcl::io::loadPCDFile(dir.File("o/map.pcd"), pcl_map), 0);
+  EXPECT_EQ(pcl_map.size(), map.size());
+
+  const cv::Mat plot = cv::imread(dir.File("o/trajectory.png"), cv::IMREAD_COLOR);
+  ASSERT_FALSE(plot.empty());
+  EXPECT_EQ(plot.cols, 1200);
+  EXPECT_EQ(plot.rows, 900);
+  cv::Mat grey;
+  cv::cvtColor(plot, grey, cv::COLOR_BGR2GRAY);
+  EXPECT_GT(cv::countNonZero(grey < 250), 5000);
+
+  EXPECT_NO_THROW(ReadOdometryConfig(dir.File("o/config_effective.yaml")));
+}
+
+TEST(PdlvoRun, EffectiveConfigReproducesTheRun) {
+  TempDir dir;
+  dir.Write("config.yaml",
+            "tracking:\n  cross_view: false\n  loss: cauchy\nselection:\n  target_total: 1500\nwindow_size: 4\n");
+  const std::string frames = "--sequence=" + Sequence() + " --max_frames=6";
+  ASSERT_EQ(RunTool(dir, frames + " --config=" + dir.File("config.yaml")).exit_code, 0);
+  const std::string first = ReadText(dir.File("o/trajectory.tum"));
+  std::filesystem::rename(dir.File("o"), dir.File("first"));
+  ASSERT_EQ(RunTool(dir, frames + " --config=" + dir.File("first/config_effective.yaml")).exit_code, 0);
+  EXPECT_EQ(ReadText(dir.File("o/trajectory.tum")), first);
+  EXPECT_EQ(ReadText(dir.File("o/config_effective.yaml")), ReadText(dir.File("first/config_effective.yaml")));
+  const OdometryOptions used = ReadOdometryConfig(dir.File("o/config_effective.yaml"));
+  EXPECT_FALSE(used.tracking.cross_view);
+  EXPECT_EQ(used.tracking.loss, "cauchy");
+  EXPECT_EQ(used.selection.target_total, 1500);
+  EXPECT_EQ(used.window_size, 4);
+  // And the config changed the run.
+  std::filesystem::remove_all(dir.File("o"));
+  ASSERT_EQ(RunTool(dir, frames).exit_code, 0);
+  EXPECT_NE(ReadText(dir.File("o/trajectory.tum")), first);
+}
+
+TEST(PdlvoRun, FlagsGivenOverrideTheConfig) {
+  TempDir dir;
+  dir.Write("config.yaml", "tracking:\n  cross_view: false\n  cameras: [1, 2]\nrun_ba: false\ngood_rmse_factor: 2\n");
+  const std::string args = "--sequence=" + Sequence() + " --max_frames=1 --config=" + dir.File("config.yaml");
+  ASSERT_EQ(RunTool(dir, args).exit_code, 0);
+  OdometryOptions used = ReadOdometryConfig(dir.File("o/config_effective.yaml"));
+  EXPECT_FALSE(used.tracking.cross_view);
+  EXPECT_EQ(used.tracking.cameras, (std::vector<int>{1, 2}));
+  EXPECT_FALSE(used.run_ba);
+  EXPECT_EQ(used.good_rmse_factor, 2.0);
+  // Given flags win, even when they repeat the built-in default.
+  ASSERT_EQ(RunTool(dir, args + " --cross_view=true --cameras=all --ba=true").exit_code, 0);
+  used = ReadOdometryConfig(dir.File("o/config_effective.yaml"));
+  EXPECT_TRUE(used.tracking.cross_view);
+  EXPECT_TRUE(used.tracking.cameras.empty());
+  EXPECT_TRUE(used.run_ba);
+  EXPECT_EQ(used.good_rmse_factor, 2.0);  // not given: the file's
+}
+
+TEST(PdlvoRun, BadConfigsAreOneLineErrorsNamingFileAndKey) {
+  TempDir dir;
+  const struct {
+    std::string yaml, key;
+  } cases[] = {
+      {"tracking:\n  cross_veiw: false\n", "'cross_veiw'"},
+      {"tracking:\n  cameras: [7]\n", "'cameras'"},  // the rig has 5
+      {"keyframe_rotation_deg: -3\n", "'keyframe_rotation_deg'"},
+  };
+  for (const auto& c : cases) {
+    dir.Write("bad.yaml", c.yaml);
+    const RunResult run = RunTool(dir, "--sequence=" + Sequence() + " --max_frames=1 --config=" + dir.File("bad.yaml"));
+    EXPECT_EQ(run.exit_code, 1) << c.yaml;
+    EXPECT_EQ(run.err.rfind("pdlvo_run: error: " + dir.File("bad.yaml"), 0), 0u) << run.err;
+    EXPECT_EQ(run.err.find('\n'), run.err.size() - 1) << "not one line: " << run.err;
+    EXPECT_NE(run.err.find(c.key), std::string::npos) << run.err;
+  }
+  const RunResult flag = RunTool(dir, "--sequence=" + Sequence() + " --cameras=0,9");
+  EXPECT_EQ(flag.exit_code, 1);
+  EXPECT_NE(flag.err.find("--cameras"), std::string::npos) << flag.err;
+}
+
+TEST(PdlvoRun, WithoutGroundTruthWritesNoGroundTruthFigures) {
+  TempDir dir;
+  std::filesystem::copy(Sequence(), dir.File("seq"), std::filesystem::copy_options::recursive);
+  std::filesystem::remove(dir.File("seq/groundtruth.tum"));
+  const RunResult run = RunTool(dir, "--sequence=" + dir.File("seq") + " --max_frames=4");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(run.out.find("ATE"), std::string::npos) << run.out;
+  EXPECT_EQ(run.err.find("ATE"), std::string::npos) << run.err;
+  const auto metrics = ParseFlatJson(ReadText(dir.File("o/metrics.json")));
+  EXPECT_EQ(metrics.at("frames"), "4");
+  EXPECT_EQ(metrics.count("path_length_m"), 1u);
+  EXPECT_EQ(metrics.count("realtime_factor"), 1u);
+  for (const char* key : {"gt_path_length_m", "ate_rmse_m", "ate_percent", "rpe_trans_rmse_m"})
+    EXPECT_EQ(metrics.count(key), 0u) << key;
+  const cv::Mat plot = cv::imread(dir.File("o/trajectory.png"), cv::IMREAD_COLOR);
+  ASSERT_FALSE(plot.empty());
+  EXPECT_EQ(plot.cols, 1200);
+}
+
+}  // namespace
+}  // namespace pdlvo
