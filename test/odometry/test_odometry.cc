@@ -93,12 +93,16 @@ TEST(Odometry, AKilledRunLeavesAValidTrajectory) {
   const Rendered& r = Campus();
   for (const std::string signal : {"KILL", "INT"}) {
     testing::TempDir out;
-    // About 1.5 s: a part of the 30 frames.
-    const std::string run = "timeout -s " + signal + " 1.5 " + std::string(PDLVO_BIN_DIR) + "/pdlvo_run --sequence=" +
-                            r.dir.File("seq") + " --out=" + out.File("o") + " > /dev/null 2>&1";
+    // The signal comes as soon as the first pose is written (at most after
+    // 20 s), whatever the machine's load: a part of the 30 frames.
+    const std::string trajectory = out.File("o/trajectory.tum");
+    const std::string run = "(" + std::string(PDLVO_BIN_DIR) + "/pdlvo_run --sequence=" + r.dir.File("seq") +
+                            " --out=" + out.File("o") + " > /dev/null 2>&1 & pid=$!; for i in $(seq 400); do grep -qv '^#' " +
+                            trajectory + " 2> /dev/null && break; sleep 0.05; done; kill -" + signal +
+                            " $pid; wait $pid) 2> /dev/null";
     std::system(run.c_str());
-    ASSERT_TRUE(std::filesystem::exists(out.File("o/trajectory.tum"))) << run;
-    const Trajectory written = ReadTumTrajectory(out.File("o/trajectory.tum"));  // throws if malformed
+    ASSERT_TRUE(std::filesystem::exists(trajectory)) << run;
+    const Trajectory written = ReadTumTrajectory(trajectory);  // throws if malformed
     EXPECT_GE(written.size(), 1u) << signal;
     EXPECT_LT(written.size(), 30u) << signal << ": the run was not interrupted";
     if (signal == "INT") {
