@@ -27,9 +27,9 @@
 
 DEFINE_string(sequence, "", "pdlvo sequence folder. Default: a built-in campus_day sequence (60 frames at half "
                             "size), rendered once into <out>/default_sequence.");
-DEFINE_string(out, "pdlvo_out", "Output folder: trajectory.tum, keyframes.tum, map.pcd, trajectory.png,\n"
+DEFINE_string(out, "pdlvo_out", "Output folder: trajectory.tum, keyframes.tum, map.pcd, trajectory.png, "
                                 "metrics.json, timing.csv, config_effective.yaml.");
-DEFINE_string(config, "", "YAML file of odometry options (schema: README, src/odometry/odometry_config.h).\n"
+DEFINE_string(config, "", "YAML file of odometry options (schema: README, src/odometry/odometry_config.h). "
                           "Flags given on the command line override it.");
 DEFINE_string(cameras, "all", "Cameras to use: all, or a list such as 4 (the forward camera alone).");
 DEFINE_bool(cross_view, true, "Track with all keyframe-camera x current-camera pairs (false: same camera only).");
