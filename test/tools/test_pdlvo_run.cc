@@ -143,6 +143,7 @@ TEST(PdlvoRun, FlagsGivenOverrideTheConfig) {
   EXPECT_EQ(used.tracking.cameras, (std::vector<int>{1, 2}));
   EXPECT_FALSE(used.run_ba);
   EXPECT_EQ(used.good_rmse_factor, 2.0);
+  EXPECT_EQ(ReadTumTrajectory(dir.File("o/keyframes.tum")).size(), 1u);  // the first frame, also without BA
   // Given flags win, even when they repeat the built-in default.
   ASSERT_EQ(RunTool(dir, args + " --cross_view=true --cameras=all --ba=true").exit_code, 0);
   used = ReadOdometryConfig(dir.File("o/config_effective.yaml"));
