@@ -1,6 +1,10 @@
 add_library(pdlvo_tool_common STATIC tool_common.cc)
 target_link_libraries(pdlvo_tool_common PUBLIC pdlvo_core gflags)
 
+# Only for the tools that open sequences: it defines --format and the readers' flags.
+add_library(pdlvo_dataset_flags STATIC dataset_flags.cc)
+target_link_libraries(pdlvo_dataset_flags PUBLIC pdlvo_tool_common)
+
 add_executable(pdlvo_eval pdlvo_eval.cc)
 target_link_libraries(pdlvo_eval PRIVATE pdlvo_tool_common)
 
@@ -11,14 +15,14 @@ add_executable(pdlvo_synth pdlvo_synth.cc)
 target_link_libraries(pdlvo_synth PRIVATE pdlvo_tool_common pdlvo_synthetic)
 
 add_executable(pdlvo_associate pdlvo_associate.cc)
-target_link_libraries(pdlvo_associate PRIVATE pdlvo_tool_common pdlvo_odometry)
+target_link_libraries(pdlvo_associate PRIVATE pdlvo_dataset_flags pdlvo_odometry)
 
 add_executable(pdlvo_track pdlvo_track.cc)
-target_link_libraries(pdlvo_track PRIVATE pdlvo_tool_common pdlvo_odometry pdlvo_problems)
+target_link_libraries(pdlvo_track PRIVATE pdlvo_dataset_flags pdlvo_odometry pdlvo_problems)
 
 add_executable(pdlvo_ba pdlvo_ba.cc)
-target_link_libraries(pdlvo_ba PRIVATE pdlvo_tool_common pdlvo_odometry pdlvo_problems)
+target_link_libraries(pdlvo_ba PRIVATE pdlvo_dataset_flags pdlvo_odometry pdlvo_problems)
 
 add_executable(pdlvo_run pdlvo_run.cc)
-target_link_libraries(pdlvo_run PRIVATE pdlvo_tool_common pdlvo_odometry pdlvo_synthetic)
+target_link_libraries(pdlvo_run PRIVATE pdlvo_dataset_flags pdlvo_odometry pdlvo_synthetic)
 target_compile_definitions(pdlvo_run PRIVATE PDLVO_DATA_DIR="${PDLVO_DATA_DIR}")

@@ -9,16 +9,16 @@
 
 #include "core/errors.h"
 #include "core/json_writer.h"
-#include "core/sequence.h"
 #include "odometry/frontend/depth_evaluation.h"
 #include "odometry/frontend/lidar_projection.h"
 #include "odometry/frontend/point_selector.h"
+#include "dataset_flags.h"
 #include "tool_common.h"
 
-DEFINE_string(sequence, "", "pdlvo sequence folder. Required.");
-DEFINE_int32(frame, 0, "Frame number (0-based row of frames.csv).");
+DEFINE_string(sequence, "", "Dataset folder (see --format). Required.");
+DEFINE_int32(frame, 0, "Frame number (0-based position among the dataset's frames).");
 DEFINE_string(rig, "", "Use this rig.yaml instead of the sequence's.");
-DEFINE_string(deskew, "none", "'none', or 'groundtruth': deskew the scan with the velocity of groundtruth.tum.");
+DEFINE_string(deskew, "none", "'none', or 'groundtruth': deskew the scan with the velocity of the ground truth.");
 DEFINE_int32(points, 2000, "Points to select for the whole rig.");
 DEFINE_double(max_spread, 0.05, "Reject a candidate when its LiDAR neighbours' depths spread by more than this "
                                 "fraction ((max - min) / min).");
@@ -32,9 +32,9 @@ namespace {
 
 // The LiDAR's velocity in its own frame from the ground truth around frame i
 // (central difference), for deskewing.
-pdlvo::Vector6d GroundTruthTwist(const pdlvo::SequenceReader& reader, int i) {
+pdlvo::Vector6d GroundTruthTwist(const pdlvo::Dataset& reader, int i) {
   if (!reader.ground_truth() || reader.ground_truth()->size() < 2)
-    throw pdlvo::InputError(reader.dir() + ": --deskew=groundtruth needs groundtruth.tum");
+    throw pdlvo::InputError(reader.dir() + ": --deskew=groundtruth needs ground truth");
   const auto& gt = *reader.ground_truth();
   const int n = static_cast<int>(gt.size());
   const int a = std::max(0, std::min(i, n - 1) - 1), b = std::min(n - 1, std::max(i, 0) + 1);
@@ -68,17 +68,18 @@ cv::Mat Overlay(const pdlvo::Frame& frame, const std::vector<pdlvo::DepthPoint>&
 
 int main(int argc, char** argv) {
   pdlvo::tools::ParseFlags(&argc, &argv,
-                           "pdlvo_associate --sequence=DIR --frame=I [--rig=FILE] [--json=FILE] [--overlay=FILE.png]\n"
+                           "pdlvo_associate --sequence=DIR [--format=auto|pdlvo] --frame=I [--rig=FILE] [--json=FILE] [--overlay=FILE.png]\n"
                            "Projects the frame's LiDAR scan into every camera, selects the keyframe points and\n"
                            "prints per camera: LiDAR points in view, selected points and, when the sequence has\n"
                            "ground-truth depth (pdlvo_synth --write_depth), the depth error of the selected points.",
-                           __FILE__);
+                           {__FILE__, pdlvo::tools::DatasetFlagsSource()});
   return pdlvo::tools::RunTool("pdlvo_associate", [] {
     if (FLAGS_sequence.empty()) throw pdlvo::InputError("--sequence is required (see --help)");
     if (FLAGS_deskew != "none" && FLAGS_deskew != "groundtruth")
       throw pdlvo::InputError("--deskew must be 'none' or 'groundtruth', not '" + FLAGS_deskew + "'");
     if (FLAGS_points < 1) throw pdlvo::InputError("--points must be positive");
-    const pdlvo::SequenceReader reader(FLAGS_sequence);
+    const std::unique_ptr<pdlvo::Dataset> dataset = pdlvo::tools::OpenDatasetFromFlags(FLAGS_sequence, "pdlvo_associate");
+    const pdlvo::Dataset& reader = *dataset;
     const pdlvo::Rig rig = FLAGS_rig.empty() ? reader.rig() : pdlvo::ReadRigYaml(FLAGS_rig);
     if (rig.num_cameras() != reader.rig().num_cameras())
       throw pdlvo::InputError(FLAGS_rig + ": has " + std::to_string(rig.num_cameras()) + " cameras, the sequence " +

@@ -7,13 +7,13 @@
 
 #include "core/errors.h"
 #include "core/json_writer.h"
-#include "core/sequence.h"
 #include "odometry/frontend/lidar_projection.h"
 #include "odometry/frontend/point_selector.h"
 #include "problems/window_ba.h"
+#include "dataset_flags.h"
 #include "tool_common.h"
 
-DEFINE_string(sequence, "", "pdlvo sequence folder with groundtruth.tum. Required.");
+DEFINE_string(sequence, "", "Dataset folder with ground truth (see --format). Required.");
 DEFINE_string(keyframes, "", "Comma-separated frame numbers to use as keyframes, e.g. 0,2,4,6,8,10. Required.");
 DEFINE_double(noise_rot_deg, 1.0, "Random rotation added to every keyframe but the first (degrees).");
 DEFINE_double(noise_trans_m, 0.1, "Random translation added to every keyframe but the first (m).");
@@ -54,18 +54,19 @@ pdlvo::JsonObjectWriter ErrorJson(const Error& e) {
 
 int main(int argc, char** argv) {
   pdlvo::tools::ParseFlags(&argc, &argv,
-                           "pdlvo_ba --sequence=DIR --keyframes=I1,I2,... [--noise_rot_deg=X --noise_trans_m=Y "
+                           "pdlvo_ba --sequence=DIR [--format=auto|pdlvo] --keyframes=I1,I2,... [--noise_rot_deg=X --noise_trans_m=Y "
                            "--seed=S] [--marginalize=K] [--json=FILE]\n"
                            "Takes the listed frames as keyframes (LiDAR depth for each), starts from ground truth\n"
                            "perturbed by the noise (the first keyframe exact: it holds the gauge), runs the window\n"
                            "bundle adjustment, optionally marginalises keyframes, and reports the errors relative to\n"
                            "ground truth before and after (RMSE over keyframes of the pose relative to the first).",
-                           __FILE__);
+                           {__FILE__, pdlvo::tools::DatasetFlagsSource()});
   return pdlvo::tools::RunTool("pdlvo_ba", [] {
     if (FLAGS_sequence.empty() || FLAGS_keyframes.empty())
       throw pdlvo::InputError("--sequence and --keyframes are required (see --help)");
-    const pdlvo::SequenceReader reader(FLAGS_sequence);
-    if (!reader.ground_truth()) throw pdlvo::InputError(FLAGS_sequence + ": needs groundtruth.tum");
+    const std::unique_ptr<pdlvo::Dataset> dataset = pdlvo::tools::OpenDatasetFromFlags(FLAGS_sequence, "pdlvo_ba");
+    const pdlvo::Dataset& reader = *dataset;
+    if (!reader.ground_truth()) throw pdlvo::InputError(FLAGS_sequence + ": needs ground truth");
     const std::vector<int> frames = pdlvo::tools::ParseIntList(FLAGS_keyframes, "keyframes");
     if (frames.size() < 2) throw pdlvo::InputError("--keyframes: at least two are needed");
     if (FLAGS_marginalize < 0 || FLAGS_marginalize > static_cast<int>(frames.size()) - 2)

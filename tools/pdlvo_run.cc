@@ -11,21 +11,21 @@
 
 #include "core/errors.h"
 #include "core/json_writer.h"
-#include "core/sequence.h"
 #include "core/trajectory_association.h"
 #include "core/trajectory_io.h"
 #include "core/trajectory_metrics.h"
 #include "odometry/odometry.h"
 #include "synthetic/scenario.h"
 #include "synthetic/synthesizer.h"
+#include "dataset_flags.h"
 #include "tool_common.h"
 
-DEFINE_string(sequence, "", "pdlvo sequence folder. Default: a built-in campus_day sequence (60 frames at half "
-                            "size), rendered once into <out>/default_sequence.");
+DEFINE_string(sequence, "", "Dataset folder (see --format). Default: a built-in campus_day sequence (60 frames at\n"
+                            "half size, pdlvo format), rendered once into <out>/default_sequence.");
 DEFINE_string(out, "pdlvo_out", "Output folder: trajectory.tum, keyframes.tum, metrics.json, timing.csv.");
 DEFINE_string(cameras, "all", "Cameras to use: all, or a list such as 4 (the forward camera alone).");
 DEFINE_bool(cross_view, true, "Track with all keyframe-camera x current-camera pairs (false: same camera only).");
-DEFINE_int32(start_frame, 0, "First frame (0-based row of frames.csv).");
+DEFINE_int32(start_frame, 0, "First frame (0-based position among the dataset's frames).");
 DEFINE_int32(max_frames, -1, "At most this many frames (default: all).");
 DEFINE_bool(ba, true, "Refine the keyframe window by bundle adjustment.");
 DEFINE_double(good_rmse_factor, 1.3, "Accept the first initial guess that tracks with an RMSE of at most this\n"
@@ -67,16 +67,17 @@ double Median(std::vector<double> v) {
 
 int main(int argc, char** argv) {
   pdlvo::tools::ParseFlags(&argc, &argv,
-                           "pdlvo_run [--sequence=DIR] [--out=DIR] [--cameras=all|0,2,..] [--cross_view=true|false]\n"
+                           "pdlvo_run [--sequence=DIR [--format=auto|pdlvo]] [--out=DIR] [--cameras=all|0,2,..] [--cross_view=true|false]\n"
                            "          [--start_frame=N] [--max_frames=N] [--ba=true|false]\n"
                            "Runs the panoramic LiDAR-assisted direct odometry and writes T_w_body of every frame to\n"
                            "<out>/trajectory.tum (flushed frame by frame), the keyframes to keyframes.tum and the\n"
                            "figures (with the ATE when the sequence has ground truth) to metrics.json.",
-                           __FILE__);
+                           {__FILE__, pdlvo::tools::DatasetFlagsSource()});
   return pdlvo::tools::RunTool("pdlvo_run", [] {
     fs::create_directories(FLAGS_out);
     const std::string sequence = FLAGS_sequence.empty() ? DefaultSequence(FLAGS_out) : FLAGS_sequence;
-    const pdlvo::SequenceReader reader(sequence);
+    const std::unique_ptr<pdlvo::Dataset> dataset = pdlvo::tools::OpenDatasetFromFlags(sequence, "pdlvo_run");
+    const pdlvo::Dataset& reader = *dataset;
     pdlvo::OdometryOptions options;
     options.tracking.cross_view = FLAGS_cross_view;
     options.run_ba = FLAGS_ba;

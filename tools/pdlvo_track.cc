@@ -7,15 +7,16 @@
 
 #include "core/errors.h"
 #include "core/json_writer.h"
-#include "core/sequence.h"
 #include "factors/loss_factory.h"
 #include "odometry/frontend/lidar_projection.h"
 #include "odometry/frontend/point_selector.h"
 #include "problems/tracking_problem.h"
+#include "dataset_flags.h"
 #include "tool_common.h"
 
-DEFINE_string(sequence, "", "pdlvo sequence folder. Required.");
-DEFINE_int32(keyframe, 0, "Keyframe number (0-based row of frames.csv); its LiDAR scan gives the depths.");
+DEFINE_string(sequence, "", "Dataset folder (see --format). Required.");
+DEFINE_int32(keyframe, 0, "Keyframe number (0-based position among the dataset's frames); its LiDAR scan gives the\n"
+                          "depths.");
 DEFINE_int32(frame, 1, "Frame to track against the keyframe.");
 DEFINE_string(init, "identity", "Initial T_cur_kf: identity, gt (ground truth), or constant_velocity (the ground-truth "
                                 "motion of the same gap before the keyframe).");
@@ -32,11 +33,11 @@ DEFINE_string(json, "", "Write the result as JSON to this file.");
 
 namespace {
 
-Eigen::Isometry3d GroundTruthMotion(const pdlvo::SequenceReader& reader, int keyframe, int frame) {
-  if (!reader.ground_truth()) throw pdlvo::InputError(reader.dir() + ": this needs groundtruth.tum");
+Eigen::Isometry3d GroundTruthMotion(const pdlvo::Dataset& reader, int keyframe, int frame) {
+  if (!reader.ground_truth()) throw pdlvo::InputError(reader.dir() + ": this needs ground truth");
   const auto& gt = *reader.ground_truth();
   if (keyframe < 0 || frame < 0 || keyframe >= static_cast<int>(gt.size()) || frame >= static_cast<int>(gt.size()))
-    throw pdlvo::InputError(reader.dir() + ": groundtruth.tum has no pose for these frames");
+    throw pdlvo::InputError(reader.dir() + ": the ground truth has no pose for these frames");
   return gt[frame].T_w_b.inverse() * gt[keyframe].T_w_b;
 }
 
@@ -45,15 +46,16 @@ Eigen::Isometry3d GroundTruthMotion(const pdlvo::SequenceReader& reader, int key
 int main(int argc, char** argv) {
   pdlvo::tools::ParseFlags(
       &argc, &argv,
-      "pdlvo_track --sequence=DIR --keyframe=I --frame=J [--init=identity|gt|constant_velocity]\n"
+      "pdlvo_track --sequence=DIR [--format=auto|pdlvo] --keyframe=I --frame=J [--init=identity|gt|constant_velocity]\n"
       "            [--perturb_rot_deg=X --perturb_trans_m=Y --seed=S] [--cross_view=true|false]\n"
       "            [--cameras=all|0,2,...] [--loss=huber --loss_scale=9] [--json=FILE]\n"
       "Selects the keyframe's points with LiDAR depth, tracks frame J against keyframe I with photometric\n"
       "residuals between all camera pairs, prints T_cur_kf and, with ground truth, its error.",
-      __FILE__);
+      {__FILE__, pdlvo::tools::DatasetFlagsSource()});
   return pdlvo::tools::RunTool("pdlvo_track", [] {
     if (FLAGS_sequence.empty()) throw pdlvo::InputError("--sequence is required (see --help)");
-    const pdlvo::SequenceReader reader(FLAGS_sequence);
+    const std::unique_ptr<pdlvo::Dataset> dataset = pdlvo::tools::OpenDatasetFromFlags(FLAGS_sequence, "pdlvo_track");
+    const pdlvo::Dataset& reader = *dataset;
     const pdlvo::Rig& rig = reader.rig();
     pdlvo::TrackingOptions options;
     options.cross_view = FLAGS_cross_view;

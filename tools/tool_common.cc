@@ -34,14 +34,20 @@ std::vector<std::string> SplitCommas(const std::string& text) {
 }  // namespace
 
 void ParseFlags(int* argc, char*** argv, const std::string& usage, const char* source_file) {
+  ParseFlags(argc, argv, usage, std::vector<std::string>{source_file});
+}
+
+void ParseFlags(int* argc, char*** argv, const std::string& usage, const std::vector<std::string>& source_files) {
   gflags::SetUsageMessage(usage);
   gflags::ParseCommandLineNonHelpFlags(argc, argv, /*remove_flags=*/true);
   if (FLAGS_help || FLAGS_helpshort) {
     std::cout << usage << "\n\nFlags:\n";
     std::vector<gflags::CommandLineFlagInfo> flags;
     gflags::GetAllFlags(&flags);
-    for (const auto& flag : flags) {
-      if (flag.filename == source_file) std::cout << gflags::DescribeOneFlag(flag);
+    for (const std::string& source_file : source_files) {
+      for (const auto& flag : flags) {
+        if (flag.filename == source_file) std::cout << gflags::DescribeOneFlag(flag);
+      }
     }
     std::exit(0);
   }

@@ -11,6 +11,9 @@ namespace pdlvo::tools {
 // __FILE__) selects the flags that --help lists. Unknown flags are an error
 // (exit 1). --help prints and exits 0.
 void ParseFlags(int* argc, char*** argv, const std::string& usage, const char* source_file);
+// The same, listing the flags of several source files (e.g. the tool's and
+// DatasetFlagsSource()).
+void ParseFlags(int* argc, char*** argv, const std::string& usage, const std::vector<std::string>& source_files);
 
 // Runs `body`, turning any exception into "<tool>: error: <message>" on one
 // line of stderr and exit status 1.

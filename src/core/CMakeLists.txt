@@ -9,6 +9,7 @@ add_library(pdlvo_core
   image_pyramid.cc
   lidar_scan_io.cc
   sequence.cc
+  open_dataset.cc
   trajectory_io.cc
   trajectory_association.cc
   umeyama.cc

@@ -89,6 +89,12 @@ SequenceReader::SequenceReader(const std::string& dir) : dir_(dir) {
   if (fs::exists(gt)) ground_truth_ = ReadTumTrajectory(gt);
 }
 
+std::string SequenceReader::Description() const {
+  return "pdlvo sequence " + dir_ + ": " + std::to_string(num_frames()) + " frames, " +
+         std::to_string(rig_.num_cameras()) + " cameras, " +
+         (ground_truth_ ? "ground truth groundtruth.tum" : "no ground truth");
+}
+
 std::string SequenceReader::ImagePath(int camera, int frame_index) const {
   return (fs::path(dir_) / ("cam" + std::to_string(camera)) / (SixDigits(frame_index) + ".png")).string();
 }

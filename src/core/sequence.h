@@ -8,32 +8,25 @@
 #include <string>
 #include <vector>
 
-#include "core/frame.h"
-#include "core/rig.h"
-#include "core/trajectory.h"
+#include "core/dataset.h"
 
 namespace pdlvo {
-
-struct FrameStamp {
-  int index = 0;
-  double timestamp = 0.0;
-};
 
 // Reads frames.csv; raises InputError naming the file and line on a wrong
 // header, a malformed row, non-increasing indices or timestamps.
 std::vector<FrameStamp> ReadFramesCsv(const std::string& path);
 
-class SequenceReader {
+class SequenceReader final : public Dataset {
  public:
   // Reads rig.yaml, frames.csv and, when present, groundtruth.tum. Raises
   // InputError when the folder or a required file is missing or bad.
   explicit SequenceReader(const std::string& dir);
 
-  const std::string& dir() const { return dir_; }
-  const Rig& rig() const { return rig_; }
-  int num_frames() const { return static_cast<int>(stamps_.size()); }
-  const std::vector<FrameStamp>& stamps() const { return stamps_; }
-  const std::optional<Trajectory>& ground_truth() const { return ground_truth_; }
+  const std::string& dir() const override { return dir_; }
+  const Rig& rig() const override { return rig_; }
+  const std::vector<FrameStamp>& stamps() const override { return stamps_; }
+  const std::optional<Trajectory>& ground_truth() const override { return ground_truth_; }
+  std::string Description() const override;
 
   std::string ImagePath(int camera, int frame_index) const;
   std::string ScanPath(int frame_index) const;
@@ -41,7 +34,7 @@ class SequenceReader {
   // Loads frame number i (0-based position in frames.csv, not its index).
   // Raises InputError on a missing or corrupt file or an image whose size does
   // not match the rig.
-  Frame ReadFrame(int i) const;
+  Frame ReadFrame(int i) const override;
 
  private:
   std::string dir_;

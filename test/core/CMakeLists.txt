@@ -4,6 +4,7 @@ pdlvo_add_gtest(test_pinhole_camera SOURCES test_pinhole_camera.cc LIBS pdlvo_co
 pdlvo_add_gtest(test_rig SOURCES test_rig.cc LIBS pdlvo_core)
 pdlvo_add_gtest(test_image SOURCES test_image.cc LIBS pdlvo_core)
 pdlvo_add_gtest(test_sequence SOURCES test_sequence.cc LIBS pdlvo_core)
+pdlvo_add_gtest(test_open_dataset SOURCES test_open_dataset.cc LIBS pdlvo_core)
 pdlvo_add_gtest(test_trajectory_io SOURCES test_trajectory_io.cc LIBS pdlvo_core)
 pdlvo_add_gtest(test_umeyama SOURCES test_umeyama.cc LIBS pdlvo_core)
 pdlvo_add_gtest(test_trajectory_metrics SOURCES test_trajectory_metrics.cc LIBS pdlvo_core)

@@ -1,0 +1,48 @@
+#pragma once
+// A recorded sequence as the tools see it, whatever its on-disk format: a rig,
+// the frames' times, optional ground truth and frame-by-frame loading.
+// Implementations: SequenceReader (pdlvo, DESIGN.md 5.1), KittiRawReader (5.4),
+// NcltReader (5.2); OpenDataset (open_dataset.h) picks one.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/frame.h"
+#include "core/rig.h"
+#include "core/trajectory.h"
+
+namespace pdlvo {
+
+struct FrameStamp {
+  int index = 0;            // the frame's number in its dataset (a file name's number for most formats)
+  double timestamp = 0.0;   // seconds, strictly increasing from frame to frame
+};
+
+class Dataset {
+ public:
+  virtual ~Dataset() = default;
+
+  // The folder the dataset was opened from.
+  virtual const std::string& dir() const = 0;
+  virtual const Rig& rig() const = 0;
+  virtual const std::vector<FrameStamp>& stamps() const = 0;
+  int num_frames() const { return static_cast<int>(stamps().size()); }
+
+  // T_w_body, when the dataset has ground truth. Readers of foreign formats give
+  // exactly one pose per frame, at the frame's time, with w = the body frame of
+  // the first frame; the pdlvo format gives its groundtruth.tum as written.
+  virtual const std::optional<Trajectory>& ground_truth() const = 0;
+
+  // Loads frame number i (0-based position in stamps()). Raises InputError on
+  // a missing or corrupt file, or an image whose size does not match the rig.
+  virtual Frame ReadFrame(int i) const = 0;
+
+  // One line for a person: format, folder, frames, cameras, ground truth.
+  virtual std::string Description() const = 0;
+
+  // What the reader skipped or assumed (frames without an image, timestamps it
+  // made up, ...), one line each; tools print them on stderr.
+  virtual std::vector<std::string> Warnings() const { return {}; }
+};
+
+}  // namespace pdlvo

@@ -1,0 +1,27 @@
+#pragma once
+// Opens a recorded sequence of any supported format behind the Dataset
+// interface, by name or by recognising its layout.
+#include <memory>
+#include <string>
+
+#include "core/dataset.h"
+
+namespace pdlvo {
+
+enum class DatasetFormat { kAuto, kPdlvo };
+
+// "auto", "pdlvo"; anything else raises InputError listing the names.
+DatasetFormat ParseDatasetFormat(const std::string& name);
+std::string DatasetFormatName(DatasetFormat format);
+
+// The format whose layout `dir` has (never kAuto). Raises InputError naming
+// the folder and what was looked for when no layout matches.
+DatasetFormat DetectDatasetFormat(const std::string& dir);
+
+// Reader options of every format (each reader uses its own).
+struct DatasetOptions {};
+
+// Opens `dir` with the reader of `format` (kAuto: DetectDatasetFormat).
+std::unique_ptr<Dataset> OpenDataset(const std::string& dir, DatasetFormat format, const DatasetOptions& options);
+
+}  // namespace pdlvo
