@@ -10,6 +10,9 @@ add_library(pdlvo_core
   lidar_scan_io.cc
   sequence.cc
   open_dataset.cc
+  kitti_calibration.cc
+  kitti_oxts.cc
+  kitti_raw_reader.cc
   trajectory_io.cc
   trajectory_association.cc
   umeyama.cc

@@ -19,6 +19,7 @@ struct Layout {
 const std::vector<Layout>& Layouts() {
   static const std::vector<Layout> layouts = {
       {DatasetFormat::kPdlvo, "pdlvo", {"rig.yaml", "frames.csv"}},
+      {DatasetFormat::kKitti, "kitti", {"velodyne_points/data"}},
   };
   return layouts;
 }
@@ -58,11 +59,13 @@ DatasetFormat DetectDatasetFormat(const std::string& dir) {
   throw FileError(dir, "no known dataset layout; looked for " + looked_for + " (or give --format)");
 }
 
-std::unique_ptr<Dataset> OpenDataset(const std::string& dir, DatasetFormat format, const DatasetOptions&) {
+std::unique_ptr<Dataset> OpenDataset(const std::string& dir, DatasetFormat format, const DatasetOptions& options) {
   if (format == DatasetFormat::kAuto) format = DetectDatasetFormat(dir);
   switch (format) {
     case DatasetFormat::kPdlvo:
       return std::make_unique<SequenceReader>(dir);
+    case DatasetFormat::kKitti:
+      return std::make_unique<KittiRawReader>(dir, options.kitti);
     case DatasetFormat::kAuto:
       break;
   }

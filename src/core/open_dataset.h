@@ -5,12 +5,13 @@
 #include <string>
 
 #include "core/dataset.h"
+#include "core/kitti_raw_reader.h"
 
 namespace pdlvo {
 
-enum class DatasetFormat { kAuto, kPdlvo };
+enum class DatasetFormat { kAuto, kPdlvo, kKitti };
 
-// "auto", "pdlvo"; anything else raises InputError listing the names.
+// "auto", "pdlvo", "kitti"; anything else raises InputError listing the names.
 DatasetFormat ParseDatasetFormat(const std::string& name);
 std::string DatasetFormatName(DatasetFormat format);
 
@@ -19,7 +20,9 @@ std::string DatasetFormatName(DatasetFormat format);
 DatasetFormat DetectDatasetFormat(const std::string& dir);
 
 // Reader options of every format (each reader uses its own).
-struct DatasetOptions {};
+struct DatasetOptions {
+  KittiOptions kitti;
+};
 
 // Opens `dir` with the reader of `format` (kAuto: DetectDatasetFormat).
 std::unique_ptr<Dataset> OpenDataset(const std::string& dir, DatasetFormat format, const DatasetOptions& options);
