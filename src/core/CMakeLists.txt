@@ -13,6 +13,9 @@ add_library(pdlvo_core
   kitti_calibration.cc
   kitti_oxts.cc
   kitti_raw_reader.cc
+  nclt_calibration.cc
+  nclt_ground_truth.cc
+  nclt_reader.cc
   trajectory_io.cc
   trajectory_association.cc
   umeyama.cc

@@ -20,6 +20,7 @@ const std::vector<Layout>& Layouts() {
   static const std::vector<Layout> layouts = {
       {DatasetFormat::kPdlvo, "pdlvo", {"rig.yaml", "frames.csv"}},
       {DatasetFormat::kKitti, "kitti", {"velodyne_points/data"}},
+      {DatasetFormat::kNclt, "nclt", {"lb3", "velodyne_sync"}},
   };
   return layouts;
 }
@@ -66,6 +67,8 @@ std::unique_ptr<Dataset> OpenDataset(const std::string& dir, DatasetFormat forma
       return std::make_unique<SequenceReader>(dir);
     case DatasetFormat::kKitti:
       return std::make_unique<KittiRawReader>(dir, options.kitti);
+    case DatasetFormat::kNclt:
+      return std::make_unique<NcltReader>(dir, options.nclt);
     case DatasetFormat::kAuto:
       break;
   }

@@ -6,12 +6,13 @@
 
 #include "core/dataset.h"
 #include "core/kitti_raw_reader.h"
+#include "core/nclt_reader.h"
 
 namespace pdlvo {
 
-enum class DatasetFormat { kAuto, kPdlvo, kKitti };
+enum class DatasetFormat { kAuto, kPdlvo, kKitti, kNclt };
 
-// "auto", "pdlvo", "kitti"; anything else raises InputError listing the names.
+// "auto", "pdlvo", "kitti", "nclt"; anything else raises InputError listing the names.
 DatasetFormat ParseDatasetFormat(const std::string& name);
 std::string DatasetFormatName(DatasetFormat format);
 
@@ -22,6 +23,7 @@ DatasetFormat DetectDatasetFormat(const std::string& dir);
 // Reader options of every format (each reader uses its own).
 struct DatasetOptions {
   KittiOptions kitti;
+  NcltOptions nclt;
 };
 
 // Opens `dir` with the reader of `format` (kAuto: DetectDatasetFormat).

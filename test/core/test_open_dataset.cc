@@ -41,10 +41,10 @@ void WritePdlvoSequence(const std::string& dir) {
 }
 
 TEST(OpenDataset, FormatNamesRoundTripAndUnknownNamesListTheValidOnes) {
-  for (const std::string name : {"auto", "pdlvo", "kitti"}) EXPECT_EQ(DatasetFormatName(ParseDatasetFormat(name)), name);
+  for (const std::string name : {"auto", "pdlvo", "kitti", "nclt"}) EXPECT_EQ(DatasetFormatName(ParseDatasetFormat(name)), name);
   const std::string error = ErrorOf([] { ParseDatasetFormat("kitty"); });
   EXPECT_NE(error.find("unknown dataset format 'kitty'"), std::string::npos) << error;
-  EXPECT_NE(error.find("auto|pdlvo|kitti"), std::string::npos) << error;
+  EXPECT_NE(error.find("auto|pdlvo|kitti|nclt"), std::string::npos) << error;
 }
 
 TEST(OpenDataset, AutoDetectsAPdlvoSequenceAndReadsItLikeSequenceReader) {
