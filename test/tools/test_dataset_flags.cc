@@ -1,0 +1,86 @@
+// The dataset flags as a user meets them, through the built pdlvo_associate.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "testing/temp_dir.h"
+
+namespace pdlvo {
+namespace {
+
+using testing::TempDir;
+
+const std::string kTool = PDLVO_BIN_DIR "/pdlvo_associate";
+const std::string kKitti = PDLVO_SHARED_DIR "/data/kitti_2011_09_26_sfnd";
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+RunResult RunAssociate(const TempDir& dir, const std::string& args) {
+  const std::string command =
+      "'" + kTool + "' " + args + " >'" + dir.File("stdout") + "' 2>'" + dir.File("stderr") + "'";
+  const int status = std::system(command.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ReadText(dir.File("stdout")), ReadText(dir.File("stderr"))};
+}
+
+// Exit status 1 and one error line, the last on stderr (the dataset's
+// description and warnings may come before it).
+void ExpectOneErrorLine(const RunResult& result, const std::string& part) {
+  EXPECT_EQ(result.exit_code, 1);
+  ASSERT_FALSE(result.err.empty());
+  ASSERT_EQ(result.err.back(), '\n');
+  const std::size_t start = result.err.find("pdlvo_associate: error: ");
+  ASSERT_NE(start, std::string::npos) << result.err;
+  EXPECT_TRUE(start == 0 || result.err[start - 1] == '\n') << result.err;
+  EXPECT_EQ(result.err.find('\n', start), result.err.size() - 1) << "not one last line: " << result.err;
+  EXPECT_NE(result.err.find(part, start), std::string::npos) << result.err;
+}
+
+TEST(DatasetFlags, RealKittiDriveOpensByItsLayout) {
+  TempDir dir;
+  const RunResult run = RunAssociate(dir, "--sequence=" + kKitti + " --frame=5 --kitti_cameras=2");
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("selected in total"), std::string::npos) << run.out;
+  EXPECT_NE(run.err.find("pdlvo_associate: KITTI raw " + kKitti + ": 78 frames, cameras image_02 (1242x375)"),
+            std::string::npos)
+      << run.err;
+  EXPECT_NE(run.err.find("pdlvo_associate: warning: "), std::string::npos) << run.err;
+}
+
+TEST(DatasetFlags, BadFormatsFoldersAndCamerasAreOneErrorLine) {
+  TempDir dir;
+  ExpectOneErrorLine(RunAssociate(dir, "--sequence=" + kKitti + " --format=kitty"),
+                     "unknown dataset format 'kitty' (expected auto|pdlvo|kitti|nclt)");
+  dir.Write("empty/x.txt", "");
+  ExpectOneErrorLine(RunAssociate(dir, "--sequence=" + dir.File("empty")), dir.File("empty") + ": no known dataset layout");
+  ExpectOneErrorLine(RunAssociate(dir, "--sequence=" + kKitti + " --kitti_cameras=1"), "image_01/data: camera folder does not exist");
+  ExpectOneErrorLine(RunAssociate(dir, "--sequence=" + kKitti + " --format=nclt"), "lb3/Cam1: camera folder does not exist");
+  ExpectOneErrorLine(RunAssociate(dir, "--sequence=" + kKitti + " --frame=78"), "frame 78 out of range (78 frames)");
+}
+
+TEST(DatasetFlags, HelpListsTheToolsAndTheDatasetFlags) {
+  TempDir dir;
+  const RunResult run = RunAssociate(dir, "--help");
+  EXPECT_EQ(run.exit_code, 0);
+  for (const std::string flag : {"-frame", "-format", "-calib_dir", "-kitti_cameras", "-nclt_downscale", "-start_utime"})
+    EXPECT_NE(run.out.find(flag + " ("), std::string::npos) << flag << "\n" << run.out;
+  EXPECT_EQ(run.out.find("-logtostderr"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace pdlvo
