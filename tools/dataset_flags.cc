@@ -7,21 +7,25 @@
 #include "core/open_dataset.h"
 #include "tool_common.h"
 
-DEFINE_string(format, "auto", "Dataset format: auto (recognised by its layout), pdlvo, kitti (a KITTI raw drive\n"
-                              "folder) or nclt (an NCLT session folder).");
-DEFINE_string(calib_dir, "", "Calibration folder. kitti: calib_cam_to_cam.txt, calib_velo_to_cam.txt (and\n"
-                             "calib_imu_to_velo.txt for oxts/), default the drive folder, else its parent; nclt:\n"
-                             "U2D_Cam<k>_*.txt, K_cam<k>.csv, x_lb3_c<k>.csv, default <session>/cam_params, else\n"
-                             "<session>/../cam_params.");
-DEFINE_string(kitti_cameras, "all", "kitti: the cameras to use, e.g. 2 or 0,1 (KITTI numbers 0..3); all = every\n"
-                                    "image_0k/data folder present.");
+DEFINE_string(format, "auto",
+              "Dataset format: auto (recognised by its layout), pdlvo, kitti (a KITTI raw drive\n"
+              "folder) or nclt (an NCLT session folder).");
+DEFINE_string(calib_dir, "",
+              "Calibration folder. kitti: calib_cam_to_cam.txt, calib_velo_to_cam.txt (and\n"
+              "calib_imu_to_velo.txt for oxts/), default the drive folder, else its parent; nclt:\n"
+              "U2D_Cam<k>_*.txt, K_cam<k>.csv, x_lb3_c<k>.csv, default <session>/cam_params, else\n"
+              "<session>/../cam_params.");
+DEFINE_string(kitti_cameras, "all",
+              "kitti: the cameras to use, e.g. 2 or 0,1 (KITTI numbers 0..3); all = every\n"
+              "image_0k/data folder present.");
 
 DEFINE_string(nclt_cameras, "1,2,3,4,5", "nclt: the Ladybug3 cameras to use (0..5; 0 looks up), in rig order.");
 DEFINE_int32(nclt_downscale, 2, "nclt: 2 halves the images (1616x1232 -> 808x616) by 2x2 averaging, 1 keeps them.");
 DEFINE_bool(nclt_upright, true, "nclt: rotate the images upright, as data/rigs/nclt_ladybug3_ds2.yaml sees them.");
 DEFINE_int64(start_utime, 0, "nclt: the first scan utime (microseconds) to use; 0 = from the start.");
 DEFINE_int64(end_utime, 0, "nclt: the last scan utime to use; 0 = to the end.");
-DEFINE_string(nclt_groundtruth, "", "nclt: ground-truth file; default <session>/groundtruth_<session>.csv when present.");
+DEFINE_string(nclt_groundtruth, "",
+              "nclt: ground-truth file; default <session>/groundtruth_<session>.csv when present.");
 
 namespace pdlvo::tools {
 

@@ -68,7 +68,8 @@ cv::Mat Overlay(const pdlvo::Frame& frame, const std::vector<pdlvo::DepthPoint>&
 
 int main(int argc, char** argv) {
   pdlvo::tools::ParseFlags(&argc, &argv,
-                           "pdlvo_associate --sequence=DIR [--format=auto|pdlvo|kitti|nclt] --frame=I [--rig=FILE] [--json=FILE] [--overlay=FILE.png]\n"
+                           "pdlvo_associate --sequence=DIR [--format=auto|pdlvo|kitti|nclt] --frame=I [--rig=FILE]\n"
+                           "                [--json=FILE] [--overlay=FILE.png]\n"
                            "Projects the frame's LiDAR scan into every camera, selects the keyframe points and\n"
                            "prints per camera: LiDAR points in view, selected points and, when the sequence has\n"
                            "ground-truth depth (pdlvo_synth --write_depth), the depth error of the selected points.",

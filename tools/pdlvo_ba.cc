@@ -54,8 +54,8 @@ pdlvo::JsonObjectWriter ErrorJson(const Error& e) {
 
 int main(int argc, char** argv) {
   pdlvo::tools::ParseFlags(&argc, &argv,
-                           "pdlvo_ba --sequence=DIR [--format=auto|pdlvo|kitti|nclt] --keyframes=I1,I2,... [--noise_rot_deg=X --noise_trans_m=Y "
-                           "--seed=S] [--marginalize=K] [--json=FILE]\n"
+                           "pdlvo_ba --sequence=DIR [--format=auto|pdlvo|kitti|nclt] --keyframes=I1,I2,...\n"
+                           "         [--noise_rot_deg=X --noise_trans_m=Y --seed=S] [--marginalize=K] [--json=FILE]\n"
                            "Takes the listed frames as keyframes (LiDAR depth for each), starts from ground truth\n"
                            "perturbed by the noise (the first keyframe exact: it holds the gauge), runs the window\n"
                            "bundle adjustment, optionally marginalises keyframes, and reports the errors relative to\n"

@@ -67,8 +67,8 @@ double Median(std::vector<double> v) {
 
 int main(int argc, char** argv) {
   pdlvo::tools::ParseFlags(&argc, &argv,
-                           "pdlvo_run [--sequence=DIR [--format=auto|pdlvo|kitti|nclt]] [--out=DIR] [--cameras=all|0,2,..] [--cross_view=true|false]\n"
-                           "          [--start_frame=N] [--max_frames=N] [--ba=true|false]\n"
+                           "pdlvo_run [--sequence=DIR [--format=auto|pdlvo|kitti|nclt]] [--out=DIR] [--cameras=all|0,2,..]\n"
+                           "          [--cross_view=true|false] [--start_frame=N] [--max_frames=N] [--ba=true|false]\n"
                            "Runs the panoramic LiDAR-assisted direct odometry and writes T_w_body of every frame to\n"
                            "<out>/trajectory.tum (flushed frame by frame), the keyframes to keyframes.tum and the\n"
                            "figures (with the ATE when the sequence has ground truth) to metrics.json.",

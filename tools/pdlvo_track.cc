@@ -46,7 +46,8 @@ Eigen::Isometry3d GroundTruthMotion(const pdlvo::Dataset& reader, int keyframe, 
 int main(int argc, char** argv) {
   pdlvo::tools::ParseFlags(
       &argc, &argv,
-      "pdlvo_track --sequence=DIR [--format=auto|pdlvo|kitti|nclt] --keyframe=I --frame=J [--init=identity|gt|constant_velocity]\n"
+      "pdlvo_track --sequence=DIR [--format=auto|pdlvo|kitti|nclt] --keyframe=I --frame=J\n"
+      "            [--init=identity|gt|constant_velocity]\n"
       "            [--perturb_rot_deg=X --perturb_trans_m=Y --seed=S] [--cross_view=true|false]\n"
       "            [--cameras=all|0,2,...] [--loss=huber --loss_scale=9] [--json=FILE]\n"
       "Selects the keyframe's points with LiDAR depth, tracks frame J against keyframe I with photometric\n"

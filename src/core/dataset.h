@@ -14,8 +14,8 @@
 namespace pdlvo {
 
 struct FrameStamp {
-  int index = 0;            // the frame's number in its dataset (a file name's number for most formats)
-  double timestamp = 0.0;   // seconds, strictly increasing from frame to frame
+  int index = 0;           // the frame's number in its dataset (a file name's number for most formats)
+  double timestamp = 0.0;  // seconds, strictly increasing from frame to frame
 };
 
 class Dataset {

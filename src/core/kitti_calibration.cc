@@ -52,8 +52,9 @@ Eigen::Isometry3d AsWritten(const Eigen::Matrix3d& R, const Eigen::Vector3d& t) 
 
 KittiCalibFile::KittiCalibFile(const std::string& path) : path_(path) {
   std::ifstream in(path);
-  if (!in) throw FileError(path, std::filesystem::exists(path) ? "cannot open calibration file"
-                                                               : "calibration file does not exist");
+  if (!in)
+    throw FileError(path,
+                    std::filesystem::exists(path) ? "cannot open calibration file" : "calibration file does not exist");
   std::string line;
   for (int number = 1; std::getline(in, line); ++number) {
     if (Trim(line).empty()) continue;
@@ -82,8 +83,8 @@ std::vector<double> KittiCalibFile::Numbers(const std::string& key, std::size_t 
     numbers.push_back(value);
   }
   if (numbers.size() != count)
-    throw FileError(path_, "'" + key + "' has " + std::to_string(numbers.size()) + " numbers, expected " +
-                               std::to_string(count));
+    throw FileError(
+        path_, "'" + key + "' has " + std::to_string(numbers.size()) + " numbers, expected " + std::to_string(count));
   return numbers;
 }
 
@@ -125,8 +126,8 @@ KittiRectifiedCamera ReadKittiRectifiedCamera(const KittiCalibFile& cam_to_cam, 
   const Eigen::Matrix3d R_rect = RowMajor3x3(cam_to_cam.Numbers("R_rect_00", 9));
   CheckRotation(R_rect, cam_to_cam.path(), "R_rect_00");
   const Eigen::Vector3d t_k = K.inverse() * P.col(3);
-  camera.T_cam_velo = AsWritten(Eigen::Matrix3d::Identity(), t_k) * AsWritten(R_rect, Eigen::Vector3d::Zero()) *
-                      T_cam0_velo;
+  camera.T_cam_velo =
+      AsWritten(Eigen::Matrix3d::Identity(), t_k) * AsWritten(R_rect, Eigen::Vector3d::Zero()) * T_cam0_velo;
   return camera;
 }
 

@@ -34,8 +34,7 @@ OxtsPacket ReadOxtsPacket(const std::string& path) {
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used != token.size() || !std::isfinite(value))
-      throw FileError(path, "'" + token + "' is not a finite number");
+    if (used != token.size() || !std::isfinite(value)) throw FileError(path, "'" + token + "' is not a finite number");
     values.push_back(value);
   }
   if (values.size() != kOxtsValues)

@@ -12,10 +12,9 @@
 //   z = alt,                      r = 6378137 m (WGS84 equatorial radius),
 // and R = Rz(yaw) * Ry(pitch) * Rx(roll); the pose of packet i is that of the
 // IMU relative to the first packet's IMU: T_imu0_imu_i = T_0^-1 * T_i.
+#include <Eigen/Geometry>
 #include <string>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 namespace pdlvo {
 

@@ -48,7 +48,8 @@ std::vector<int> NumberedFiles(const fs::path& folder, const std::string& extens
 
 float LittleEndianFloat(const unsigned char* bytes) {
   const std::uint32_t bits = static_cast<std::uint32_t>(bytes[0]) | (static_cast<std::uint32_t>(bytes[1]) << 8) |
-                             (static_cast<std::uint32_t>(bytes[2]) << 16) | (static_cast<std::uint32_t>(bytes[3]) << 24);
+                             (static_cast<std::uint32_t>(bytes[2]) << 16) |
+                             (static_cast<std::uint32_t>(bytes[3]) << 24);
   float value;
   std::memcpy(&value, &bits, sizeof value);
   return value;
@@ -121,8 +122,7 @@ std::vector<double> ReadKittiTimestamps(const std::string& path) {
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     const std::string where = path + ": line " + std::to_string(number) + ": ";
     times.push_back(ParseKittiTimestamp(line, where));
-    if (times.size() > 1 && times.back() <= times[times.size() - 2])
-      throw InputError(where + "time does not increase");
+    if (times.size() > 1 && times.back() <= times[times.size() - 2]) throw InputError(where + "time does not increase");
   }
   if (times.empty()) throw FileError(path, "no timestamps");
   return times;
@@ -173,8 +173,9 @@ KittiRawReader::KittiRawReader(const std::string& dir, const KittiOptions& optio
     }
     rig_.cameras.push_back(rig_camera);
   }
-  rig_.description = "KITTI raw, rectified cameras; body = Velodyne HDL-64E frame (x forward, y left, z up); "
-                     "LiDAR = body";
+  rig_.description =
+      "KITTI raw, rectified cameras; body = Velodyne HDL-64E frame (x forward, y left, z up); "
+      "LiDAR = body";
   ReadTimestamps();
   if (fs::is_directory(root / "oxts" / "data")) ReadGroundTruth(calib_dir);
 }
@@ -200,8 +201,7 @@ void KittiRawReader::ReadTimestamps() {
 
 void KittiRawReader::ReadGroundTruth(const std::string& calib_dir) {
   const std::string imu_to_velo = (fs::path(calib_dir) / "calib_imu_to_velo.txt").string();
-  if (!fs::exists(imu_to_velo))
-    throw FileError(imu_to_velo, "does not exist, and the ground truth in oxts/ needs it");
+  if (!fs::exists(imu_to_velo)) throw FileError(imu_to_velo, "does not exist, and the ground truth in oxts/ needs it");
   const Eigen::Isometry3d T_velo_imu = KittiRigidTransform(KittiCalibFile(imu_to_velo));
   std::vector<OxtsPacket> packets;
   for (const FrameStamp& stamp : stamps_)
@@ -234,7 +234,8 @@ Frame KittiRawReader::ReadFrame(int i) const {
     const PinholeCamera& K = rig_.cameras[c].intrinsics;
     if (image.cols != K.width || image.rows != K.height)
       throw FileError(path, "image is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
-                                " but the calibration says " + std::to_string(K.width) + "x" + std::to_string(K.height));
+                                " but the calibration says " + std::to_string(K.width) + "x" +
+                                std::to_string(K.height));
     frame.images.push_back(std::move(image));
   }
   frame.scan = ReadKittiVelodyneBin(ScanPath(frame.index));

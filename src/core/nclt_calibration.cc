@@ -1,12 +1,11 @@
 #include "core/nclt_calibration.h"
 
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <opencv2/imgproc.hpp>
 #include <regex>
 #include <sstream>
 #include <vector>
@@ -134,8 +133,8 @@ std::string FindNcltUndistortionMap(const std::string& calib_dir, int k) {
       const std::string name = entry.path().filename().string();
       if (name.rfind(prefix, 0) == 0 && entry.path().extension() == ".txt") found.push_back(entry.path().string());
     }
-  if (found.empty()) throw FileError(calib_dir, "no " + prefix + "<W>X<H>.txt (the undistortion map of Cam" +
-                                                    std::to_string(k) + ")");
+  if (found.empty())
+    throw FileError(calib_dir, "no " + prefix + "<W>X<H>.txt (the undistortion map of Cam" + std::to_string(k) + ")");
   if (found.size() > 1) throw FileError(calib_dir, "more than one " + prefix + "*.txt");
   return found.front();
 }
@@ -172,9 +171,7 @@ Eigen::Isometry3d NcltBodyFromLadybug() {
   return SscDegreesToIsometry(x_body_lb3);
 }
 
-Eigen::Matrix3d NcltUprightFromRaw() {
-  return (Eigen::Matrix3d() << 0, -1, 0, 1, 0, 0, 0, 0, 1).finished();
-}
+Eigen::Matrix3d NcltUprightFromRaw() { return (Eigen::Matrix3d() << 0, -1, 0, 1, 0, 0, 0, 0, 1).finished(); }
 
 PinholeCamera NcltOutputCamera(const PinholeCamera& undistorted, int downscale, bool upright) {
   const PinholeCamera raw = downscale == 2 ? undistorted.AtLevel(1) : undistorted;

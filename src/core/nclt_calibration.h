@@ -22,7 +22,6 @@
 //   R_upright_raw = Rz(+90 deg) (camera axes: x_raw = y_up, y_raw = -x_up).
 // These are the inverse of the formulas in synthetic/nclt_writer.h.
 #include <opencv2/core.hpp>
-
 #include <string>
 
 #include "core/image.h"

@@ -14,8 +14,9 @@ namespace pdlvo {
 
 std::vector<NcltPose> ReadNcltGroundTruth(const std::string& path, int* skipped_rows) {
   std::ifstream in(path);
-  if (!in) throw FileError(path, std::filesystem::exists(path) ? "cannot open ground-truth file"
-                                                               : "ground-truth file does not exist");
+  if (!in)
+    throw FileError(
+        path, std::filesystem::exists(path) ? "cannot open ground-truth file" : "ground-truth file does not exist");
   std::vector<NcltPose> poses;
   *skipped_rows = 0;
   std::string line;

@@ -3,12 +3,11 @@
 // (microseconds; metres and radians, SSC: R = Rz(yaw) Ry(pitch) Rx(roll)): the
 // pose of the NCLT body frame in a local frame, at the rate of NCLT's SLAM
 // solution (not at the camera times).
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 namespace pdlvo {
 

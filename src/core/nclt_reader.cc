@@ -39,10 +39,12 @@ std::string FindCalibDir(const std::string& dir, const std::string& calib_dir) {
     if (!fs::is_directory(calib_dir)) throw FileError(calib_dir, "calibration folder does not exist");
     return calib_dir;
   }
-  for (const fs::path& candidate : {fs::path(dir) / "cam_params", fs::path(dir).lexically_normal().parent_path() / "cam_params"})
+  for (const fs::path& candidate :
+       {fs::path(dir) / "cam_params", fs::path(dir).lexically_normal().parent_path() / "cam_params"})
     if (fs::is_directory(candidate)) return candidate.string();
-  throw FileError(dir, "no cam_params folder in this folder or its parent (give the calibration folder with "
-                       "U2D_Cam<k>_*.txt, K_cam<k>.csv, x_lb3_c<k>.csv)");
+  throw FileError(dir,
+                  "no cam_params folder in this folder or its parent (give the calibration folder with "
+                  "U2D_Cam<k>_*.txt, K_cam<k>.csv, x_lb3_c<k>.csv)");
 }
 
 }  // namespace
@@ -52,8 +54,9 @@ LidarScan ReadNcltVelodyneSync(const std::string& path) {
   if (!in) throw FileError(path, fs::exists(path) ? "cannot open scan file" : "scan file does not exist");
   const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (bytes.size() % kRecordBytes != 0)
-    throw FileError(path, "truncated velodyne_sync scan: " + std::to_string(bytes.size()) +
-                              " bytes is not a whole number of 8-byte records (uint16 x y z, uint8 intensity, laser id)");
+    throw FileError(path,
+                    "truncated velodyne_sync scan: " + std::to_string(bytes.size()) +
+                        " bytes is not a whole number of 8-byte records (uint16 x y z, uint8 intensity, laser id)");
   LidarScan scan;
   scan.points.reserve(bytes.size() / kRecordBytes);
   for (std::size_t offset = 0; offset < bytes.size(); offset += kRecordBytes) {
@@ -164,9 +167,9 @@ void NcltReader::ReadGroundTruth(const std::string& path) {
     T_local_body.push_back(*pose);
   }
   if (stamps.size() < stamps_.size())
-    warnings_.push_back("skipped " + std::to_string(stamps_.size() - stamps.size()) + " frame(s) outside the time span of " +
-                        path + " (utime " + std::to_string(poses.front().utime) + ".." +
-                        std::to_string(poses.back().utime) + ")");
+    warnings_.push_back("skipped " + std::to_string(stamps_.size() - stamps.size()) +
+                        " frame(s) outside the time span of " + path + " (utime " +
+                        std::to_string(poses.front().utime) + ".." + std::to_string(poses.back().utime) + ")");
   stamps_ = stamps;
   utimes_ = utimes;
   if (stamps_.empty()) return;

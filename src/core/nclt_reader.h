@@ -36,13 +36,13 @@
 namespace pdlvo {
 
 struct NcltOptions {
-  std::string calib_dir;              // empty = <session>/cam_params, else <session>/../cam_params
+  std::string calib_dir;                       // empty = <session>/cam_params, else <session>/../cam_params
   std::vector<int> cameras = {1, 2, 3, 4, 5};  // Ladybug3 camera numbers (0 looks up), in rig order
-  int downscale = 2;                  // 1 or 2 (2: 1616x1232 -> 808x616, as the shipped NCLT rig)
-  bool upright = true;                // rotate the images upright (616x808 with downscale 2)
-  std::int64_t start_utime = 0;       // first scan utime to use; 0 = from the start
-  std::int64_t end_utime = 0;         // last scan utime to use; 0 = to the end
-  std::string ground_truth_file;      // empty = <session>/groundtruth_<session>.csv when present
+  int downscale = 2;                           // 1 or 2 (2: 1616x1232 -> 808x616, as the shipped NCLT rig)
+  bool upright = true;                         // rotate the images upright (616x808 with downscale 2)
+  std::int64_t start_utime = 0;                // first scan utime to use; 0 = from the start
+  std::int64_t end_utime = 0;                  // last scan utime to use; 0 = to the end
+  std::string ground_truth_file;               // empty = <session>/groundtruth_<session>.csv when present
 };
 
 class NcltReader final : public Dataset {

@@ -1,11 +1,6 @@
 // The KITTI raw reader on byte-level fixtures written here and on the real
 // 78-frame drive in ../shared/data/kitti_2011_09_26_sfnd.
-#include "core/kitti_raw_reader.h"
-
 #include <gtest/gtest.h>
-
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include <array>
 #include <cmath>
@@ -15,11 +10,14 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <sstream>
 
 #include "core/errors.h"
 #include "core/kitti_calibration.h"
 #include "core/kitti_oxts.h"
+#include "core/kitti_raw_reader.h"
 #include "core/open_dataset.h"
 #include "testing/temp_dir.h"
 
@@ -125,7 +123,8 @@ struct FixtureDrive {
 
 TEST(KittiVelodyne, BinDecodesKnownFloatsToMetres) {
   testing::TempDir tmp;
-  tmp.Write("scan.bin", Records({{1.5f, -2.25f, 0.125f, 0.5f}, {100.0f, 0.0f, -3.75f, 1.0f}, {-0.001f, 1e-3f, 7.0f, 0.0f}}));
+  tmp.Write("scan.bin",
+            Records({{1.5f, -2.25f, 0.125f, 0.5f}, {100.0f, 0.0f, -3.75f, 1.0f}, {-0.001f, 1e-3f, 7.0f, 0.0f}}));
   const LidarScan scan = ReadKittiVelodyneBin(tmp.File("scan.bin"));
   ASSERT_EQ(scan.size(), 3u);
   EXPECT_FALSE(scan.has_time());
@@ -177,7 +176,8 @@ TEST(KittiCalibration, TinyCalibPairGivesTheExpectedPinholeAndExtrinsic) {
 
   // The rig projects where P_rect_02 * R_rect_00 * [R|T] does.
   const Eigen::Matrix<double, 3, 4> P = DevkitProjection(fixture.date, 2);
-  for (const Eigen::Vector3d& x : {Eigen::Vector3d(10, 0.5, -0.2), Eigen::Vector3d(4, -1, 1), Eigen::Vector3d(30, 3, 2)}) {
+  for (const Eigen::Vector3d& x :
+       {Eigen::Vector3d(10, 0.5, -0.2), Eigen::Vector3d(4, -1, 1), Eigen::Vector3d(30, 3, 2)}) {
     const Eigen::Vector3d h = P * x.homogeneous();
     const Eigen::Vector2d rig_pixel = camera.intrinsics.Project(Eigen::Vector3d(camera.T_cam_velo * x));
     EXPECT_LT((rig_pixel - h.head<2>() / h.z()).norm(), 1e-9);
@@ -193,19 +193,22 @@ TEST(KittiCalibration, BadCalibrationNamesTheFileAndTheKey) {
   EXPECT_EQ(ErrorOf([&] { ReadKittiRectifiedCamera(file, 3, Eigen::Isometry3d::Identity()); }),
             tmp.File("c.txt") + ": no 'P_rect_03'");
   tmp.Write("skew.txt", "P_rect_02: 700 1 3.5 70 0 710 2.5 1.4 0 0 1 0\nR_rect_00: 1 0 0 0 1 0 0 0 1\n");
-  EXPECT_NE(ErrorOf([&] { ReadKittiRectifiedCamera(KittiCalibFile(tmp.File("skew.txt")), 2, Eigen::Isometry3d::Identity()); })
-                .find("skew.txt: 'P_rect_02' is not [K | K t]"),
+  EXPECT_NE(ErrorOf([&] {
+              ReadKittiRectifiedCamera(KittiCalibFile(tmp.File("skew.txt")), 2, Eigen::Isometry3d::Identity());
+            }).find("skew.txt: 'P_rect_02' is not [K | K t]"),
             std::string::npos);
   tmp.Write("rot.txt", "R: 1 0 0 0 1 0 0 0 1.01\nT: 0 0 0\n");
-  EXPECT_NE(ErrorOf([&] { KittiRigidTransform(KittiCalibFile(tmp.File("rot.txt"))); }).find("rot.txt: 'R' is not a rotation"),
-            std::string::npos);
+  EXPECT_NE(
+      ErrorOf([&] { KittiRigidTransform(KittiCalibFile(tmp.File("rot.txt"))); }).find("rot.txt: 'R' is not a rotation"),
+      std::string::npos);
   tmp.Write("word.txt", "R: 1 0 0 0 1 0 0 0 one\nT: 0 0 0\n");
   EXPECT_EQ(ErrorOf([&] { KittiRigidTransform(KittiCalibFile(tmp.File("word.txt"))); }),
             tmp.File("word.txt") + ": 'R': 'one' is not a finite number");
   tmp.Write("noline.txt", "R 1 0 0\n");
   EXPECT_EQ(ErrorOf([&] { KittiCalibFile f(tmp.File("noline.txt")); }),
             tmp.File("noline.txt") + ": line 1: expected 'key: values', got 'R 1 0 0'");
-  EXPECT_EQ(ErrorOf([&] { KittiCalibFile f(tmp.File("none.txt")); }), tmp.File("none.txt") + ": calibration file does not exist");
+  EXPECT_EQ(ErrorOf([&] { KittiCalibFile f(tmp.File("none.txt")); }),
+            tmp.File("none.txt") + ": calibration file does not exist");
 }
 
 TEST(KittiTimestamps, ParsesKittiClockTimes) {
@@ -218,10 +221,12 @@ TEST(KittiTimestamps, ParsesKittiClockTimes) {
     EXPECT_THROW(ParseKittiTimestamp(bad, "f: "), InputError) << bad;
   testing::TempDir tmp;
   tmp.Write("t.txt", "2011-09-26 13:02:25.964389445\n2011-09-26 13:02:26.068\n2011-09-26 13:02:26.0\n");
-  EXPECT_EQ(ErrorOf([&] { ReadKittiTimestamps(tmp.File("t.txt")); }), tmp.File("t.txt") + ": line 3: time does not increase");
+  EXPECT_EQ(ErrorOf([&] { ReadKittiTimestamps(tmp.File("t.txt")); }),
+            tmp.File("t.txt") + ": line 3: time does not increase");
   tmp.Write("u.txt", "2011-09-26 13:02:25.964389445\nyesterday\n");
-  EXPECT_NE(ErrorOf([&] { ReadKittiTimestamps(tmp.File("u.txt")); }).find(tmp.File("u.txt") + ": line 2: expected a time"),
-            std::string::npos);
+  EXPECT_NE(
+      ErrorOf([&] { ReadKittiTimestamps(tmp.File("u.txt")); }).find(tmp.File("u.txt") + ": line 2: expected a time"),
+      std::string::npos);
 }
 
 TEST(KittiOxts, DevkitMercatorPoses) {
@@ -241,7 +246,8 @@ TEST(KittiOxts, DevkitMercatorPoses) {
   EXPECT_LT((poses[0].matrix() - Eigen::Matrix4d::Identity()).norm(), 1e-12);
   // North = Mercator y: s * r * (ln tan((90 + lat1) pi / 360) - ln tan((90 + lat0) pi / 360)), about 11.1 m.
   const double s = std::cos(49.0 * M_PI / 180.0), r = 6378137.0;
-  const double north = s * r * (std::log(std::tan((90 + 49.0001) * M_PI / 360)) - std::log(std::tan((90 + 49.0) * M_PI / 360)));
+  const double north =
+      s * r * (std::log(std::tan((90 + 49.0001) * M_PI / 360)) - std::log(std::tan((90 + 49.0) * M_PI / 360)));
   EXPECT_NEAR(north, 11.12, 0.02);
   EXPECT_NEAR(poses[1].translation().x(), 0.0, 1e-6);
   EXPECT_NEAR(poses[1].translation().y(), north, 1e-6);
@@ -333,6 +339,18 @@ TEST(KittiRawReader, OxtsGiveTheVelodynePoseRelativeToTheFirstFrame) {
     EXPECT_LT((gt[i].T_w_b.matrix() - expected.matrix()).cwiseAbs().maxCoeff(), 1e-9) << i;
     EXPECT_EQ(gt[i].t, reader.stamps()[i].timestamp);
   }
+}
+
+TEST(KittiRawReader, WithoutSRectTheFirstImageGivesTheSize) {
+  FixtureDrive fixture;
+  std::ofstream(fixture.date + "/calib_cam_to_cam.txt")
+      << "R_rect_00: 1 0 0 0 1 0 0 0 1\nP_rect_02: 700 0 3.5 70 0 710 2.5 1.4 0 0 1 0.002\n";
+  KittiOptions options;
+  options.cameras = {2};
+  const KittiRawReader reader(fixture.drive, options);
+  EXPECT_EQ(reader.rig().cameras[0].intrinsics.width, 8);
+  EXPECT_EQ(reader.rig().cameras[0].intrinsics.height, 6);
+  EXPECT_EQ(reader.ReadFrame(0).images[0].cols, 8);
 }
 
 TEST(KittiRawReader, MissingFilesAreErrorsNamingThem) {

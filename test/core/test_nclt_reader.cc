@@ -1,11 +1,7 @@
 // The NCLT reader: byte-level decoding, the calibration files, ground-truth
 // interpolation, and a round trip through pdlvo_synth's NCLT layout against
 // the pdlvo-format rendering of the same scenario.
-#include "core/nclt_reader.h"
-
 #include <gtest/gtest.h>
-
-#include <opencv2/core.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -13,12 +9,14 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <opencv2/core.hpp>
 #include <sstream>
 
 #include "core/errors.h"
 #include "core/image_pyramid.h"
 #include "core/nclt_calibration.h"
 #include "core/nclt_ground_truth.h"
+#include "core/nclt_reader.h"
 #include "core/open_dataset.h"
 #include "core/sequence.h"
 #include "core/ssc_pose.h"
@@ -78,20 +76,23 @@ TEST(NcltVelodyneSync, RecordsDecodeToMetres) {
   EXPECT_FLOAT_EQ(scan.points[1].y, -0.005f);
   EXPECT_FLOAT_EQ(scan.points[1].intensity, 0.2f);
   tmp.Write("short.bin", Record(1, 2, 3, 4, 5) + "abc");
-  EXPECT_EQ(ErrorOf([&] { ReadNcltVelodyneSync(tmp.File("short.bin")); }).find(tmp.File("short.bin") +
-                                                                              ": truncated velodyne_sync scan: 11 bytes"),
+  EXPECT_EQ(ErrorOf([&] {
+              ReadNcltVelodyneSync(tmp.File("short.bin"));
+            }).find(tmp.File("short.bin") + ": truncated velodyne_sync scan: 11 bytes"),
             0u);
-  EXPECT_EQ(ErrorOf([&] { ReadNcltVelodyneSync(tmp.File("none.bin")); }), tmp.File("none.bin") + ": scan file does not exist");
+  EXPECT_EQ(ErrorOf([&] { ReadNcltVelodyneSync(tmp.File("none.bin")); }),
+            tmp.File("none.bin") + ": scan file does not exist");
 }
 
 TEST(NcltCalibration, UndistortionMapAsUndistortPyReadsIt) {
   testing::TempDir tmp;
-  tmp.Write("U2D_Cam3_3X2.txt", "width/cols = 3 , height/rows = 2\n0 0 0.5 1.25\n0 1 0 1\n0 2 0 2\n1 0 1 0\n1 1 1 1\n1 2 -3 7.5\n");
+  tmp.Write("U2D_Cam3_3X2.txt",
+            "width/cols = 3 , height/rows = 2\n0 0 0.5 1.25\n0 1 0 1\n0 2 0 2\n1 0 1 0\n1 1 1 1\n1 2 -3 7.5\n");
   EXPECT_EQ(FindNcltUndistortionMap(tmp.path(), 3), tmp.File("U2D_Cam3_3X2.txt"));
   const NcltUndistortionMap map = ReadNcltUndistortionMap(tmp.File("U2D_Cam3_3X2.txt"));
   ASSERT_EQ(map.map_u.cols, 3);
   ASSERT_EQ(map.map_u.rows, 2);
-  EXPECT_EQ(map.map_v(0, 0), 0.5f);   // "v u v_src u_src"
+  EXPECT_EQ(map.map_v(0, 0), 0.5f);  // "v u v_src u_src"
   EXPECT_EQ(map.map_u(0, 0), 1.25f);
   EXPECT_EQ(map.map_u(1, 2), 7.5f);
   EXPECT_EQ(map.map_v(1, 2), -3.0f);
@@ -115,7 +116,8 @@ TEST(NcltCalibration, UndistortionMapAsUndistortPyReadsIt) {
     const std::string error = ErrorOf([&] { ReadNcltUndistortionMap(tmp.File("bad.txt")); });
     EXPECT_EQ(error.find(tmp.File("bad.txt") + ": " + message), 0u) << error;
   }
-  EXPECT_NE(ErrorOf([&] { FindNcltUndistortionMap(tmp.path(), 1); }).find("no U2D_Cam1_<W>X<H>.txt"), std::string::npos);
+  EXPECT_NE(ErrorOf([&] { FindNcltUndistortionMap(tmp.path(), 1); }).find("no U2D_Cam1_<W>X<H>.txt"),
+            std::string::npos);
 }
 
 TEST(NcltCalibration, IntrinsicsPosesAndTheUprightCamera) {
@@ -136,7 +138,8 @@ TEST(NcltCalibration, IntrinsicsPosesAndTheUprightCamera) {
   EXPECT_DOUBLE_EQ(up.cx, 616 - 1 - cy_half);
   EXPECT_DOUBLE_EQ(up.cy, cx_half);
   // A point seen by the raw camera lands at the rotated pixel of the upright one.
-  const Eigen::Isometry3d T_body_raw = MakeIsometry(SO3Exp(Eigen::Vector3d(0.3, -1.2, 0.4)), Eigen::Vector3d(0.1, 0.2, -1.0));
+  const Eigen::Isometry3d T_body_raw =
+      MakeIsometry(SO3Exp(Eigen::Vector3d(0.3, -1.2, 0.4)), Eigen::Vector3d(0.1, 0.2, -1.0));
   const Eigen::Isometry3d T_body_up = NcltOutputExtrinsic(T_body_raw, true);
   const PinholeCamera raw_half = K.AtLevel(1);
   const Eigen::Vector3d p_body = T_body_raw * Eigen::Vector3d(0.3, -0.2, 5.0);
@@ -174,9 +177,10 @@ TEST(NcltCalibration, RealExtrinsicsMatchTheShippedRig) {
     const Eigen::Isometry3d T_body_cam = NcltOutputExtrinsic(NcltBodyFromLadybug() * T_lb3_c, true);
     const Eigen::Matrix3d R_shipped = shipped.cameras[k - 1].T_cam_body.inverse().linear();
     const double angle_deg = Eigen::AngleAxisd(R_shipped.transpose() * T_body_cam.linear()).angle() * 180.0 / M_PI;
-    const Eigen::Vector3d d = 100.0 * (T_body_cam.translation() - shipped.cameras[k - 1].T_cam_body.inverse().translation());
-    std::printf("Cam%d: NCLT's upright extrinsic minus the shipped rig's: %.2f deg, [%.1f %.1f %.1f] cm\n", k, angle_deg,
-                d.x(), d.y(), d.z());
+    const Eigen::Vector3d d =
+        100.0 * (T_body_cam.translation() - shipped.cameras[k - 1].T_cam_body.inverse().translation());
+    std::printf("Cam%d: NCLT's upright extrinsic minus the shipped rig's: %.2f deg, [%.1f %.1f %.1f] cm\n", k,
+                angle_deg, d.x(), d.y(), d.z());
     EXPECT_LT(angle_deg, 5.0) << k;
   }
 }
@@ -280,8 +284,8 @@ TEST(NcltReader, RoundTripGivesThePdlvoRenderingBack) {
   for (int i = 0; i < 3; ++i) {
     EXPECT_NEAR(nclt->stamps()[i].timestamp - kUtimeBase * 1e-6, pdlvo.stamps()[i].timestamp, 1e-6);
     EXPECT_EQ(nclt->stamps()[i].index, i);
-    worst_pose = std::max(worst_pose, MaxAbs((*nclt->ground_truth())[i].T_w_b.matrix() -
-                                             (*pdlvo.ground_truth())[i].T_w_b.matrix()));
+    worst_pose = std::max(
+        worst_pose, MaxAbs((*nclt->ground_truth())[i].T_w_b.matrix() - (*pdlvo.ground_truth())[i].T_w_b.matrix()));
     const Frame fa = nclt->ReadFrame(i), fb = pdlvo.ReadFrame(i);
     for (int c = 0; c < 5; ++c) EXPECT_EQ(cv::norm(fa.images[c], fb.images[c], cv::NORM_INF), 0.0) << i << " " << c;
     // The writer drops points outside [-100, 100] m; the others keep their order.
@@ -427,24 +431,28 @@ TEST(NcltReader, MissingImagesWindowAndBadInput) {
 
   // Bad input names the file.
   std::ofstream(session + "/velodyne_sync/" + std::to_string(utimes[0]) + ".bin", std::ios::app) << "x";
-  EXPECT_NE(ErrorOf([&] { skipping.ReadFrame(0); }).find(std::to_string(utimes[0]) + ".bin: truncated velodyne_sync scan"),
-            std::string::npos);
+  EXPECT_NE(
+      ErrorOf([&] { skipping.ReadFrame(0); }).find(std::to_string(utimes[0]) + ".bin: truncated velodyne_sync scan"),
+      std::string::npos);
   std::ofstream(session + "/lb3/Cam1/" + std::to_string(utimes[2]) + ".tiff") << "not a tiff";
-  EXPECT_NE(ErrorOf([&] { skipping.ReadFrame(1); }).find("Cam1/" + std::to_string(utimes[2]) + ".tiff: cannot decode image"),
-            std::string::npos);
+  EXPECT_NE(
+      ErrorOf([&] { skipping.ReadFrame(1); }).find("Cam1/" + std::to_string(utimes[2]) + ".tiff: cannot decode image"),
+      std::string::npos);
   NcltOptions bad = FullSize();
   bad.downscale = 3;
   EXPECT_EQ(ErrorOf([&] { NcltReader n(session, bad); }), "NCLT downscale must be 1 or 2, not 3");
   bad = FullSize();
   bad.cameras = {6};
-  EXPECT_EQ(ErrorOf([&] { NcltReader n(session, bad); }), session + ": Ladybug3 camera 6 does not exist (cameras are 0..5)");
+  EXPECT_EQ(ErrorOf([&] { NcltReader n(session, bad); }),
+            session + ": Ladybug3 camera 6 does not exist (cameras are 0..5)");
   bad.cameras = {0};
   EXPECT_EQ(ErrorOf([&] { NcltReader n(session, bad); }), session + "/lb3/Cam0: camera folder does not exist");
   fs::remove(tmp.File("cam_params/K_cam2.csv"));
   EXPECT_EQ(ErrorOf([&] { NcltReader n(session, FullSize()); }),
             tmp.File("cam_params") + "/K_cam2.csv: intrinsics file does not exist");
   fs::remove_all(tmp.File("cam_params"));
-  EXPECT_NE(ErrorOf([&] { NcltReader n(session, FullSize()); }).find(session + ": no cam_params folder"), std::string::npos);
+  EXPECT_NE(ErrorOf([&] { NcltReader n(session, FullSize()); }).find(session + ": no cam_params folder"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -1,10 +1,9 @@
-#include "core/open_dataset.h"
-
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
 #include "core/errors.h"
+#include "core/open_dataset.h"
 #include "core/sequence.h"
 #include "testing/temp_dir.h"
 
@@ -41,7 +40,8 @@ void WritePdlvoSequence(const std::string& dir) {
 }
 
 TEST(OpenDataset, FormatNamesRoundTripAndUnknownNamesListTheValidOnes) {
-  for (const std::string name : {"auto", "pdlvo", "kitti", "nclt"}) EXPECT_EQ(DatasetFormatName(ParseDatasetFormat(name)), name);
+  for (const std::string name : {"auto", "pdlvo", "kitti", "nclt"})
+    EXPECT_EQ(DatasetFormatName(ParseDatasetFormat(name)), name);
   const std::string error = ErrorOf([] { ParseDatasetFormat("kitty"); });
   EXPECT_NE(error.find("unknown dataset format 'kitty'"), std::string::npos) << error;
   EXPECT_NE(error.find("auto|pdlvo|kitti|nclt"), std::string::npos) << error;

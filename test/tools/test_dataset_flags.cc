@@ -1,6 +1,5 @@
 // The dataset flags as a user meets them, through the built pdlvo_associate.
 #include <gtest/gtest.h>
-
 #include <sys/wait.h>
 
 #include <cstdlib>
@@ -67,9 +66,12 @@ TEST(DatasetFlags, BadFormatsFoldersAndCamerasAreOneErrorLine) {
   ExpectOneErrorLine(RunAssociate(dir, "--sequence=" + kKitti + " --format=kitty"),
                      "unknown dataset format 'kitty' (expected auto|pdlvo|kitti|nclt)");
   dir.Write("empty/x.txt", "");
-  ExpectOneErrorLine(RunAssociate(dir, "--sequence=" + dir.File("empty")), dir.File("empty") + ": no known dataset layout");
-  ExpectOneErrorLine(RunAssociate(dir, "--sequence=" + kKitti + " --kitti_cameras=1"), "image_01/data: camera folder does not exist");
-  ExpectOneErrorLine(RunAssociate(dir, "--sequence=" + kKitti + " --format=nclt"), "lb3/Cam1: camera folder does not exist");
+  ExpectOneErrorLine(RunAssociate(dir, "--sequence=" + dir.File("empty")),
+                     dir.File("empty") + ": no known dataset layout");
+  ExpectOneErrorLine(RunAssociate(dir, "--sequence=" + kKitti + " --kitti_cameras=1"),
+                     "image_01/data: camera folder does not exist");
+  ExpectOneErrorLine(RunAssociate(dir, "--sequence=" + kKitti + " --format=nclt"),
+                     "lb3/Cam1: camera folder does not exist");
   ExpectOneErrorLine(RunAssociate(dir, "--sequence=" + kKitti + " --frame=78"), "frame 78 out of range (78 frames)");
 }
 
@@ -77,7 +79,8 @@ TEST(DatasetFlags, HelpListsTheToolsAndTheDatasetFlags) {
   TempDir dir;
   const RunResult run = RunAssociate(dir, "--help");
   EXPECT_EQ(run.exit_code, 0);
-  for (const std::string flag : {"-frame", "-format", "-calib_dir", "-kitti_cameras", "-nclt_downscale", "-start_utime"})
+  for (const std::string flag :
+       {"-frame", "-format", "-calib_dir", "-kitti_cameras", "-nclt_downscale", "-start_utime"})
     EXPECT_NE(run.out.find(flag + " ("), std::string::npos) << flag << "\n" << run.out;
   EXPECT_EQ(run.out.find("-logtostderr"), std::string::npos);
 }
