@@ -14,7 +14,6 @@
 
 #include "core/errors.h"
 #include "core/json_writer.h"
-#include "core/sequence.h"
 #include "core/trajectory_io.h"
 #include "odometry/keyframe_map.h"
 #include "odometry/odometry.h"
@@ -23,17 +22,18 @@
 #include "odometry/trajectory_plot.h"
 #include "synthetic/scenario.h"
 #include "synthetic/synthesizer.h"
+#include "dataset_flags.h"
 #include "tool_common.h"
 
-DEFINE_string(sequence, "", "pdlvo sequence folder. Default: a built-in campus_day sequence (60 frames at half "
-                            "size), rendered once into <out>/default_sequence.");
+DEFINE_string(sequence, "", "Dataset folder (see --format). Default: a built-in campus_day sequence (60 frames at\n"
+                            "half size, pdlvo format), rendered once into <out>/default_sequence.");
 DEFINE_string(out, "pdlvo_out", "Output folder: trajectory.tum, keyframes.tum, map.pcd, trajectory.png, "
                                 "metrics.json, timing.csv, config_effective.yaml.");
 DEFINE_string(config, "", "YAML file of odometry options (schema: README, src/odometry/odometry_config.h). "
                           "Flags given on the command line override it.");
 DEFINE_string(cameras, "all", "Cameras to use: all, or a list such as 4 (the forward camera alone).");
 DEFINE_bool(cross_view, true, "Track with all keyframe-camera x current-camera pairs (false: same camera only).");
-DEFINE_int32(start_frame, 0, "First frame (0-based row of frames.csv).");
+DEFINE_int32(start_frame, 0, "First frame (0-based position among the dataset's frames).");
 DEFINE_int32(max_frames, -1, "At most this many frames (default: all).");
 DEFINE_bool(ba, true, "Refine the keyframe window by bundle adjustment.");
 DEFINE_double(good_rmse_factor, 1.3, "Accept the first initial guess that tracks with an RMSE of at most this\n"
@@ -144,23 +144,26 @@ class ProgressLine {
 
 int main(int argc, char** argv) {
   pdlvo::tools::ParseFlags(&argc, &argv,
-                           "pdlvo_run [--sequence=DIR] [--out=DIR] [--config=FILE] [--cameras=all|0,2,..]\n"
-                           "          [--cross_view=true|false] [--start_frame=N] [--max_frames=N] [--ba=true|false]\n"
+                           "pdlvo_run [--sequence=DIR [--format=auto|pdlvo|kitti|nclt]] [--out=DIR] [--config=FILE]\n"
+                           "          [--cameras=all|0,2,..] [--cross_view=true|false] [--start_frame=N] [--max_frames=N]\n"
+                           "          [--ba=true|false]\n"
                            "Runs the panoramic LiDAR-assisted direct odometry and writes, into --out: T_w_body\n"
                            "of every frame (trajectory.tum, flushed frame by frame), the keyframes (keyframes.tum),\n"
                            "their points in the world frame (map.pcd), a top view (trajectory.png), the figures\n"
                            "with the ATE and RPE when the sequence has ground truth (metrics.json), per-frame\n"
                            "timing (timing.csv) and every option used (config_effective.yaml, a valid --config).",
-                           __FILE__);
+                           {__FILE__, pdlvo::tools::DatasetFlagsSource()});
   return pdlvo::tools::RunTool("pdlvo_run", [] {
     fs::create_directories(FLAGS_out);
     const std::string sequence = FLAGS_sequence.empty() ? DefaultSequence(FLAGS_out) : FLAGS_sequence;
-    const pdlvo::SequenceReader reader(sequence);
+    const std::unique_ptr<pdlvo::Dataset> dataset = pdlvo::tools::OpenDatasetFromFlags(sequence);
+    const pdlvo::Dataset& reader = *dataset;
     const pdlvo::OdometryOptions options = EffectiveOptions(reader.rig());
     if (FLAGS_start_frame < 0 || FLAGS_start_frame >= reader.num_frames())
       throw pdlvo::InputError("--start_frame must be within 0.." + std::to_string(reader.num_frames() - 1));
     const int end = FLAGS_max_frames > 0 ? std::min(reader.num_frames(), FLAGS_start_frame + FLAGS_max_frames)
                                          : reader.num_frames();
+    pdlvo::tools::ReportDataset(reader, "pdlvo_run");
     const fs::path out(FLAGS_out);
     pdlvo::WriteOdometryConfig(options, (out / "config_effective.yaml").string(),
                                "Every option of a pdlvo_run; the same run again:\npdlvo_run --config=<this file> "

@@ -9,6 +9,13 @@ add_library(pdlvo_core
   image_pyramid.cc
   lidar_scan_io.cc
   sequence.cc
+  open_dataset.cc
+  kitti_calibration.cc
+  kitti_oxts.cc
+  kitti_raw_reader.cc
+  nclt_calibration.cc
+  nclt_ground_truth.cc
+  nclt_reader.cc
   trajectory_io.cc
   trajectory_association.cc
   umeyama.cc

@@ -4,3 +4,5 @@ pdlvo_add_gtest(test_tool_common SOURCES test_tool_common.cc LIBS pdlvo_tool_com
 target_include_directories(test_tool_common PRIVATE ${CMAKE_SOURCE_DIR}/tools)
 pdlvo_add_gtest(test_pdlvo_run SOURCES test_pdlvo_run.cc LIBS pdlvo_odometry pdlvo_synthetic)
 add_dependencies(test_pdlvo_run pdlvo_run)
+pdlvo_add_gtest(test_dataset_flags SOURCES test_dataset_flags.cc LIBS pdlvo_core)
+add_dependencies(test_dataset_flags pdlvo_associate)
