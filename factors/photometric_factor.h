@@ -38,103 +38,85 @@ struct PoseEvaluation {
   Eigen::Matrix3d R;
 };
 
-// The analytic tracking residual of one observation: residuals (N) and, when
-// J is not null, the N x 6 row-major Jacobian in the tangent space of x.
-// Plain data, so that a batch can hold many (see factors/square_root_batch.h).
+// The linearisation of one observation over P poses, kept factored:
+//   d r / d delta = G * D,  G (N x 2) the image gradients at the pattern
+//   pixels, D (2 x 6P) the motion of the projected pixel in the poses'
+//   tangent spaces. Outside the image G and D are zero.
+// Batches accumulate D^T (G^T G) D instead of the full N x 6P product.
+template <int N, int P>
+struct PhotometricLinearization {
+  Eigen::Matrix<double, N, 2> G;
+  Eigen::Matrix<double, 2, 6 * P> D;
+};
+
+// The analytic tracking residual of one observation (x[0] = T_cur_kf).
+// Plain data, so that a batch can hold many (factors/square_root_batch.h).
 template <int N>
 struct TrackingResidual {
   static constexpr int kNumResiduals = N;
   static constexpr int kNumPoses = 1;
-  using TangentJacobian = Eigen::Matrix<double, N, 6, Eigen::RowMajor>;
+  using Linearization = PhotometricLinearization<N, 1>;
 
   explicit TrackingResidual(const PhotometricObservation<N>& observation)
       : obs(observation), p_bk(observation.HostPointInBody()) {
     obs.CheckTarget();
   }
 
-  // x[0]: T_cur_kf. J[0]: its tangent Jacobian (may be null).
-  void Evaluate(const PoseEvaluation* x, double* residuals, double* const* J) const {
+  // Residuals, and their linearisation when `lin` is not null.
+  void Evaluate(const PoseEvaluation* x, double* residuals, Linearization* lin) const {
     const Eigen::Matrix3d& R = x[0].R;
     const Eigen::Vector3d p_bf = R * p_bk + x[0].t;
-    if (J == nullptr || J[0] == nullptr) {
+    if (lin == nullptr) {
       obs.ResidualsAndJacobian(p_bf, residuals, nullptr, nullptr);
       return;
     }
-    Eigen::Matrix<double, N, 2> G;
     Eigen::Matrix<double, 2, 3> B;
-    Eigen::Map<TangentJacobian> J0(J[0]);
-    if (!obs.ResidualsAndJacobian(p_bf, residuals, &G, &B)) {
-      J0.setZero();
-      return;
-    }
-    // d u' / d delta (2 x 6), then the N x 2 gradients.
-    Eigen::Matrix<double, 2, 6> du;
-    du.leftCols<3>() = B * R;
-    du.rightCols<3>() = -du.leftCols<3>() * Hat(p_bk);
-    J0.noalias() = G * du;
+    obs.ResidualsAndJacobian(p_bf, residuals, &lin->G, &B);  // G, B zero outside
+    lin->D.template leftCols<3>() = B * R;
+    lin->D.template rightCols<3>() = -lin->D.template leftCols<3>() * Hat(p_bk);
   }
 
   PhotometricObservation<N> obs;
   Eigen::Vector3d p_bk;
 };
 
-// The analytic BA residual: x[0] = T_w_bk (host), x[1] = T_w_bf (target);
-// tangent Jacobians J[0], J[1] (either may be null).
+// The analytic BA residual: x[0] = T_w_bk (host), x[1] = T_w_bf (target).
 template <int N>
 struct BAResidual {
   static constexpr int kNumResiduals = N;
   static constexpr int kNumPoses = 2;
-  using TangentJacobian = Eigen::Matrix<double, N, 6, Eigen::RowMajor>;
+  using Linearization = PhotometricLinearization<N, 2>;
 
   explicit BAResidual(const PhotometricObservation<N>& observation)
       : obs(observation), p_bk(observation.HostPointInBody()) {
     obs.CheckTarget();
   }
 
-  void Evaluate(const PoseEvaluation* x, double* residuals, double* const* J) const {
+  void Evaluate(const PoseEvaluation* x, double* residuals, Linearization* lin) const {
     const PoseEvaluation& k = x[0];
     const PoseEvaluation& f = x[1];
     const Eigen::Vector3d p_w = k.R * p_bk + k.t;
     const Eigen::Vector3d p_bf = f.R.transpose() * (p_w - f.t);
-    const bool want_host = J != nullptr && J[0] != nullptr;
-    const bool want_target = J != nullptr && J[1] != nullptr;
-    if (!want_host && !want_target) {
+    if (lin == nullptr) {
       obs.ResidualsAndJacobian(p_bf, residuals, nullptr, nullptr);
       return;
     }
-    Eigen::Matrix<double, N, 2> G;
     Eigen::Matrix<double, 2, 3> B;
-    const bool inside = obs.ResidualsAndJacobian(p_bf, residuals, &G, &B);
-    if (want_host) {
-      Eigen::Map<TangentJacobian> Jk(J[0]);
-      if (inside) {
-        Eigen::Matrix<double, 2, 6> du;
-        du.leftCols<3>() = B * (f.R.transpose() * k.R);
-        du.rightCols<3>() = -du.leftCols<3>() * Hat(p_bk);
-        Jk.noalias() = G * du;
-      } else {
-        Jk.setZero();
-      }
-    }
-    if (want_target) {
-      Eigen::Map<TangentJacobian> Jf(J[1]);
-      if (inside) {
-        Eigen::Matrix<double, 2, 6> du;
-        du.leftCols<3>() = -B;
-        du.rightCols<3>() = B * Hat(p_bf);
-        Jf.noalias() = G * du;
-      } else {
-        Jf.setZero();
-      }
-    }
+    obs.ResidualsAndJacobian(p_bf, residuals, &lin->G, &B);  // G, B zero outside
+    auto host = lin->D.template leftCols<6>();
+    auto target = lin->D.template rightCols<6>();
+    host.template leftCols<3>() = B * (f.R.transpose() * k.R);
+    host.template rightCols<3>() = -host.template leftCols<3>() * Hat(p_bk);
+    target.template leftCols<3>() = -B;
+    target.template rightCols<3>() = B * Hat(p_bf);
   }
 
   PhotometricObservation<N> obs;
   Eigen::Vector3d p_bk;
 };
 
-// One Ceres block per observation: the member's tangent Jacobians lifted to
-// the 7 ambient columns Ceres asks for.
+// One Ceres block per observation: G * D per pose, lifted to the 7 ambient
+// columns Ceres asks for.
 template <typename Residual, int... BlockSizes>
 class PhotometricFactor final : public ceres::SizedCostFunction<Residual::kNumResiduals, BlockSizes...> {
  public:
@@ -145,18 +127,17 @@ class PhotometricFactor final : public ceres::SizedCostFunction<Residual::kNumRe
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
     std::array<PoseEvaluation, kPoses> x = MakePoses(parameters, std::make_index_sequence<kPoses>());
-    std::array<typename Residual::TangentJacobian, kPoses> tangent;
-    std::array<double*, kPoses> J;
-    bool any = false;
-    for (int b = 0; b < kPoses; ++b) {
-      J[b] = jacobians != nullptr && jacobians[b] != nullptr ? tangent[b].data() : nullptr;
-      any = any || J[b] != nullptr;
+    if (jacobians == nullptr) {
+      residual_.Evaluate(x.data(), residuals, nullptr);
+      return true;
     }
-    residual_.Evaluate(x.data(), residuals, any ? J.data() : nullptr);
+    typename Residual::Linearization lin;
+    residual_.Evaluate(x.data(), residuals, &lin);
     for (int b = 0; b < kPoses; ++b) {
-      if (J[b] == nullptr) continue;
+      if (jacobians[b] == nullptr) continue;
       Eigen::Map<Eigen::Matrix<double, kN, 7, Eigen::RowMajor>> ambient(jacobians[b]);
-      ambient = PoseManifold::Lift<kN>(tangent[b], x[b].R, x[b].q);
+      const Eigen::Matrix<double, 2, 6> D = lin.D.template middleCols<6>(6 * b);
+      ambient.noalias() = lin.G * PoseManifold::Lift<2>(D, x[b].R, x[b].q);
     }
     return true;
   }

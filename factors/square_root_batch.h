@@ -24,9 +24,8 @@
 // (candidate steps) only the norm is meaningful: r_c = [sqrt(c); 0 ...].
 //
 // Member requirements: kNumResiduals, kNumPoses (7-parameter pose blocks on
-// the PoseManifold), TangentJacobian, and Evaluate(const PoseEvaluation* x,
-// double* residuals, double* const* J) writing N x 6 row-major tangent
-// Jacobians where J[b] is not null.
+// the PoseManifold), Linearization (a PhotometricLinearization), and
+// Evaluate(const PoseEvaluation* x, double* residuals, Linearization* lin).
 #include <ceres/cost_function.h>
 #include <ceres/loss_function.h>
 #include <glog/logging.h>
@@ -105,18 +104,18 @@ class SquareRootBatch final : public ceres::CostFunction {
     g->setZero();
     double c = 0.0;
     Eigen::Matrix<double, kN, 1> r;
-    std::array<typename Member::TangentJacobian, kPoses> Jb;
-    std::array<double*, kPoses> J;
-    for (int b = 0; b < kPoses; ++b) J[b] = Jb[b].data();
-    Eigen::Matrix<double, kN, kD> Ji;
+    typename Member::Linearization lin;
     for (const Member& m : members_) {
-      m.Evaluate(x, r.data(), J.data());
-      for (int b = 0; b < kPoses; ++b) Ji.template middleCols<6>(6 * b) = Jb[b];
-      c += Correct(&r, &Ji);
-      // Fixed small sizes: Eigen's coefficient-wise product, far cheaper
-      // here than its blocked GEMM (rankUpdate) on an 8 x 6 matrix.
-      H->noalias() += Ji.transpose().lazyProduct(Ji);
-      g->noalias() += Ji.transpose() * r;
+      m.Evaluate(x, r.data(), &lin);
+      // The corrected Jacobian is G~ D with G~ = sqrt(rho') (I - alpha r r^T / s) G:
+      // its contribution D^T (G~^T G~) D needs only the 2 x 2 G~^T G~.
+      Eigen::Matrix<double, kN, 2>& G = lin.G;
+      c += Correct(&r, &G);
+      const Eigen::Matrix2d W = G.transpose() * G;
+      const Eigen::Vector2d v = G.transpose() * r;
+      const Eigen::Matrix<double, 2, kD> WD = W * lin.D;
+      H->noalias() += lin.D.transpose().lazyProduct(WD);
+      g->noalias() += lin.D.transpose() * v;
     }
     return c;
   }
@@ -144,8 +143,9 @@ class SquareRootBatch final : public ceres::CostFunction {
     return c;
   }
 
-  // Ceres' Corrector on one member; returns rho(s).
-  double Correct(Eigen::Matrix<double, kN, 1>* r, Eigen::Matrix<double, kN, kD>* J) const {
+  // Ceres' Corrector on one member (its residuals and image gradients, the
+  // factor of the Jacobian the correction acts on); returns rho(s).
+  double Correct(Eigen::Matrix<double, kN, 1>* r, Eigen::Matrix<double, kN, 2>* G) const {
     const double s = r->squaredNorm();
     if (loss_ == nullptr) return s;
     double rho[3];
@@ -153,13 +153,13 @@ class SquareRootBatch final : public ceres::CostFunction {
     const double sqrt_rho1 = std::sqrt(rho[1]);
     if (s == 0.0 || rho[2] <= 0.0) {
       *r *= sqrt_rho1;
-      *J *= sqrt_rho1;
+      *G *= sqrt_rho1;
       return rho[0];
     }
     const double D = 1.0 + 2.0 * s * rho[2] / rho[1];
     const double alpha = 1.0 - std::sqrt(D);
-    const Eigen::Matrix<double, 1, kD> rtJ = r->transpose() * *J;
-    *J = sqrt_rho1 * (*J - (alpha / s) * *r * rtJ);
+    const Eigen::Matrix<double, 1, 2> rtG = r->transpose() * *G;
+    *G = sqrt_rho1 * (*G - (alpha / s) * *r * rtG);
     *r *= sqrt_rho1 / (1.0 - alpha);
     return rho[0];
   }
