@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <random>
+#include <utility>
 
 #include "core/sequence.h"
 #include "odometry/frontend/lidar_projection.h"
@@ -41,6 +42,7 @@ struct Setup {
                              0.01 * Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized());
       }
       k.T_w_b = PoseToVector(T);
+      truth.push_back((*reader.ground_truth())[2 * i].T_w_b);
       k.pyramids = BuildPyramids(f.images, {});
       SelectionOptions selection;
       selection.target_total = kWindowPoints / kKeyframes;
@@ -54,8 +56,21 @@ struct Setup {
     for (const WindowKeyframe& k : keyframes) ba.AddKeyframe(k);
     return ba;
   }
+  // Worst error of the keyframes relative to the first (the gauge), metres and degrees.
+  std::pair<double, double> WorstError(const WindowBA& ba) const {
+    double trans = 0.0, rot = 0.0;
+    const Eigen::Isometry3d first = PoseFromArray(ba.keyframes().front().T_w_b.data());
+    for (std::size_t i = 0; i < ba.keyframes().size(); ++i) {
+      const Eigen::Isometry3d est = first.inverse() * PoseFromArray(ba.keyframes()[i].T_w_b.data());
+      const Eigen::Isometry3d d = (truth.front().inverse() * truth[i]).inverse() * est;
+      trans = std::max(trans, d.translation().norm());
+      rot = std::max(rot, SO3Log(Eigen::Matrix3d(d.linear())).norm() * 180.0 / M_PI);
+    }
+    return {trans, rot};
+  }
   Rig rig;
   std::vector<WindowKeyframe> keyframes;
+  std::vector<Eigen::Isometry3d> truth;  // T_w_b of each keyframe
 };
 
 const Setup& TheSetup() {
@@ -66,12 +81,18 @@ const Setup& TheSetup() {
 void RunWindowSolve(benchmark::State& state, const WindowBAOptions& options) {
   const Setup& s = TheSetup();
   WindowBAStats stats;
+  std::pair<double, double> error;
   for (auto _ : state) {
     state.PauseTiming();
     WindowBA ba = s.MakeWindow(options);
     state.ResumeTiming();
     stats = ba.Optimize();
+    state.PauseTiming();
+    error = s.WorstError(ba);
+    state.ResumeTiming();
   }
+  state.counters["worst_err_mm"] = 1000.0 * error.first;
+  state.counters["worst_err_mdeg"] = 1000.0 * error.second;
   state.counters["blocks"] = stats.residuals;
   state.counters["iterations"] = stats.iterations;
   state.counters["build_ms"] = stats.build_ms;
@@ -80,10 +101,13 @@ void RunWindowSolve(benchmark::State& state, const WindowBAOptions& options) {
 
 void BM_WindowSolve(benchmark::State& state) { RunWindowSolve(state, WindowBAOptions()); }
 
-// From a tracked start the coarse levels add little: the finest level alone.
+// From a tracked start the coarse levels add little: the finest level alone,
+// with (iteration cap per solve, selections) as the arguments.
 void BM_WindowSolveFinestLevel(benchmark::State& state) {
   WindowBAOptions options;
   options.max_levels = 1;
+  options.iterations_per_level = static_cast<int>(state.range(0));
+  options.reselections = static_cast<int>(state.range(1));
   RunWindowSolve(state, options);
 }
 
@@ -100,7 +124,7 @@ void BM_Marginalize(benchmark::State& state) {
 
 // Each iteration needs a solved window first (untimed, about a second).
 BENCHMARK(BM_WindowSolve)->Unit(benchmark::kMillisecond)->Iterations(5);
-BENCHMARK(BM_WindowSolveFinestLevel)->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK(BM_WindowSolveFinestLevel)->Unit(benchmark::kMillisecond)->Iterations(5)->Args({10, 2})->Args({5, 2})->Args({10, 1})->Args({6, 1});
 BENCHMARK(BM_Marginalize)->Unit(benchmark::kMillisecond)->Iterations(5);
 
 }  // namespace

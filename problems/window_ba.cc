@@ -82,6 +82,13 @@ std::vector<BlockT> Select(const Rig& rig, const std::vector<WindowKeyframe>& ke
   std::vector<std::array<double, kN>> target_values;
   std::vector<Eigen::Isometry3d> T_w_b;
   for (const WindowKeyframe& k : keyframes) T_w_b.push_back(PoseFromArray(k.T_w_b.data()));
+  // Blocks are large: reserve for every point in every other keyframe, so
+  // that growing the vector never copies them.
+  std::size_t most = 0;
+  for (const WindowKeyframe& k : keyframes) most += k.points.size() * (keyframes.size() - 1);
+  blocks.reserve(most);
+  rms.reserve(most);
+  target_values.reserve(most);
   for (int s = 0; s < static_cast<int>(keyframes.size()); ++s) {
     for (const DepthPoint& dp : keyframes[s].points) {
       const int j = dp.camera;
@@ -150,15 +157,18 @@ std::vector<BlockT> Select(const Rig& rig, const std::vector<WindowKeyframe>& ke
     std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
     threshold = std::max(threshold, 2.0 * sorted[sorted.size() / 2]);
   }
-  std::vector<BlockT> kept;
+  // Keep the inliers in place (front of the vector).
   std::map<std::tuple<int, int, int>, std::vector<IntensityPair>> samples;
+  std::size_t count = 0;
   for (std::size_t i = 0; i < blocks.size(); ++i) {
     if (rms[i] > threshold) continue;
-    kept.push_back(blocks[i]);
-    const BlockT& b = blocks[i];
+    if (count != i) blocks[count] = blocks[i];
+    const BlockT& b = blocks[count++];
     auto& list = samples[{keyframes[b.host].id, keyframes[b.target].id, b.camera}];
     for (int m = 0; m < kN; ++m) list.push_back({b.obs.host_intensities[m], target_values[i][m]});
   }
+  blocks.resize(count);
+  std::vector<BlockT>& kept = blocks;
   if (update_brightness) {
     for (auto& [key, list] : samples) (*brightness)[key] = EstimateBrightness(list, (*brightness)[key], options.loss_scale);
   }

@@ -41,7 +41,13 @@ struct OdometryOptions {
   double good_rmse_factor = 1.3;
 
   OdometryOptions() {
-    ba.max_levels = 1;  // keyframes arrive tracked: the finest level suffices
+    // Keyframes arrive tracked: the finest level suffices, and a few
+    // iterations per keyframe (the window keeps refining as it slides, as in
+    // DSO). Measured (pdlvo_bench_ba, 7 keyframes from 0.1 deg / 1 cm): 5
+    // iterations per selection end 3.2 mm / 0.014 deg off, 10 end 2.5 mm /
+    // 0.011 deg in twice the time.
+    ba.max_levels = 1;
+    ba.iterations_per_level = 5;
   }
 };
 
