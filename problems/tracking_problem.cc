@@ -201,11 +201,14 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
             result.brightness[j][l] = EstimateBrightness(samples[j][l], result.brightness[j][l], options_.loss_scale);
         }
       }
+      // Outside residuals frozen at the start of the solve: the residuals at T
+      // under the new brightness, from the target intensities sampled above.
       for (std::size_t i = 0; i < blocks.size(); ++i) {
-        blocks[i].a = result.brightness[hosts[i]->camera][targets[i]].a;
-        blocks[i].b = result.brightness[hosts[i]->camera][targets[i]].b;
+        const Brightness& ab = result.brightness[hosts[i]->camera][targets[i]];
+        blocks[i].a = ab.a;
+        blocks[i].b = ab.b;
         std::array<double, N> r;
-        blocks[i].Residuals(Eigen::Vector3d(T * hosts[i]->p_bk), r.data());
+        for (int m = 0; m < N; ++m) r[m] = target_intensities[i][m] - (ab.a * blocks[i].host_intensities[m] + ab.b);
         blocks[i].SetOutsideResiduals(r);
       }
       stats.residuals = static_cast<int>(blocks.size());
