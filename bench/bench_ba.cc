@@ -1,6 +1,7 @@
 // One window optimisation (7 keyframes at full size, 1500 points for the
 // window as DSO uses) from a tracked start (ground truth perturbed by 0.1
-// degrees / 1 cm), and one marginalisation, on one core. Renders 13
+// degrees / 1 cm), and one marginalisation, on one core; the counters give
+// the worst keyframe error to ground truth after the solve. Renders 13
 // campus_day frames once before timing.
 #include <benchmark/benchmark.h>
 
@@ -11,6 +12,7 @@
 #include "core/sequence.h"
 #include "odometry/frontend/lidar_projection.h"
 #include "odometry/frontend/point_selector.h"
+#include "odometry/odometry.h"
 #include "problems/window_ba.h"
 #include "synthetic/synthesizer.h"
 
@@ -99,7 +101,12 @@ void RunWindowSolve(benchmark::State& state, const WindowBAOptions& options) {
   state.counters["solve_ms"] = stats.solve_ms;
 }
 
-void BM_WindowSolve(benchmark::State& state) { RunWindowSolve(state, WindowBAOptions()); }
+// The window solve the odometry runs at every keyframe (OdometryOptions).
+void BM_WindowSolveAsInOdometry(benchmark::State& state) { RunWindowSolve(state, OdometryOptions().ba); }
+
+// The standalone defaults (pdlvo_ba): coarse to fine over 3 levels, for
+// starts far from the solution.
+void BM_WindowSolveStandaloneDefaults(benchmark::State& state) { RunWindowSolve(state, WindowBAOptions()); }
 
 // From a tracked start the coarse levels add little: the finest level alone,
 // with (iteration cap per solve, selections) as the arguments.
@@ -123,7 +130,8 @@ void BM_Marginalize(benchmark::State& state) {
 }
 
 // Each iteration needs a solved window first (untimed, about a second).
-BENCHMARK(BM_WindowSolve)->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK(BM_WindowSolveAsInOdometry)->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK(BM_WindowSolveStandaloneDefaults)->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK(BM_WindowSolveFinestLevel)->Unit(benchmark::kMillisecond)->Iterations(5)->Args({10, 2})->Args({5, 2})->Args({10, 1})->Args({6, 1});
 BENCHMARK(BM_Marginalize)->Unit(benchmark::kMillisecond)->Iterations(5);
 
