@@ -320,6 +320,45 @@ void WindowBA::Linearize(int touching, Eigen::MatrixXd* H, Eigen::VectorXd* g) c
   }
 }
 
+double WindowBA::OverlapWithNewest(int index) const {
+  const WindowKeyframe& k = keyframes_[index];
+  const WindowKeyframe& newest = keyframes_.back();
+  if (k.points.empty()) return 0.0;
+  const Eigen::Isometry3d T_newest_k = PoseFromArray(newest.T_w_b.data()).inverse() * PoseFromArray(k.T_w_b.data());
+  int visible = 0;
+  for (const DepthPoint& dp : k.points) {
+    const RigCamera& cam = rig_.cameras[dp.camera];
+    if (newest.pyramids[dp.camera].num_levels() == 0) continue;
+    const Eigen::Vector3d p_c =
+        cam.T_cam_body * (T_newest_k * (cam.T_cam_body.inverse() * cam.intrinsics.Unproject(dp.pixel, dp.depth)));
+    visible += p_c.z() >= kMinDepth && cam.intrinsics.IsInside(cam.intrinsics.Project(p_c), kPatternRadius);
+  }
+  return static_cast<double>(visible) / k.points.size();
+}
+
+int WindowBA::KeyframeToMarginalize() const {
+  const int n = static_cast<int>(keyframes_.size());
+  CHECK_GE(n, 3) << "the newest two keyframes always stay: nothing to choose from";
+  for (int i = 0; i < n - 2; ++i)
+    if (OverlapWithNewest(i) < options_.marginalize_min_overlap) return keyframes_[i].id;
+  constexpr double kEpsilonM = 0.01;  // keeps 1 / d finite for keyframes at one spot
+  std::vector<Eigen::Vector3d> position;
+  for (const WindowKeyframe& k : keyframes_) position.push_back(PoseFromArray(k.T_w_b.data()).translation());
+  int best = 0;
+  double best_score = -1.0;
+  for (int i = 0; i < n - 2; ++i) {
+    double sum = 0.0;
+    for (int j = 0; j < n - 2; ++j)
+      if (j != i) sum += 1.0 / ((position[i] - position[j]).norm() + kEpsilonM);
+    const double score = std::sqrt((position[i] - position[n - 1]).norm()) * sum;
+    if (score > best_score) {
+      best_score = score;
+      best = i;
+    }
+  }
+  return keyframes_[best].id;
+}
+
 double WindowBA::Marginalize(int id) {
   const auto start = std::chrono::steady_clock::now();
   int m = -1;

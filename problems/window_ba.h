@@ -45,6 +45,9 @@ struct WindowBAOptions {
   double outlier_rms = 30.0;
   double saturation = 250.0;
   double relative_eigenvalue_threshold = 1e-8;  // of the marginalisation prior
+  // Which keyframe leaves (KeyframeToMarginalize): one whose points are less
+  // than this fraction visible in the newest keyframe.
+  double marginalize_min_overlap = 0.05;
   // One Ceres block per keyframe pair holding the square root of its
   // Gauss-Newton system (factors/square_root_batch.h): the same cost,
   // gradient and steps. false: one Ceres block per observation.
@@ -69,6 +72,20 @@ class WindowBA {
   const MarginalizationPrior* prior() const { return prior_.get(); }
 
   WindowBAStats Optimize();
+
+  // DSO's rule for which keyframe leaves (Engel et al., DSO, section 3.3):
+  // the newest two always stay; of the others, the oldest whose points are
+  // less than marginalize_min_overlap visible in the newest keyframe;
+  // otherwise the one with the largest distance score
+  //   sqrt(d(i, newest)) * sum_j 1 / (d(i, j) + eps),  j not i, not the newest two,
+  // d the distance between keyframe positions, so that the window stays
+  // spread out in space with a dense cluster near the newest. Needs at least
+  // three keyframes.
+  int KeyframeToMarginalize() const;
+
+  // Fraction of keyframe `index`'s points (window order) that project inside
+  // the same camera's image of the newest keyframe at the current estimate.
+  double OverlapWithNewest(int index) const;
 
   // Linearises every residual touching keyframe `id` and the prior at the
   // current estimate (robust weights included), Schur-complements `id` out,

@@ -68,7 +68,7 @@ void Odometry::MakeKeyframe(const Frame& frame, const std::vector<ImagePyramid>&
     if (window_.keyframes().size() >= 2) window_.Optimize();
     UpdateKeyframePoses();
     while (static_cast<int>(window_.keyframes().size()) > options_.window_size)
-      window_.Marginalize(window_.keyframes().front().id);
+      window_.Marginalize(window_.KeyframeToMarginalize());
     pose = keyframes_.back().T_w_b;
     result->ba_ms = Millis(ba_start);
   }

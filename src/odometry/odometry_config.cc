@@ -48,6 +48,7 @@ void ReadTracking(StrictYamlMap& map, TrackingOptions* o) {
   o->min_residuals = map.GetIntInRange("min_residuals", o->min_residuals, 1, kIntMax);
   o->min_inlier_fraction = map.GetDoubleInRange("min_inlier_fraction", o->min_inlier_fraction, 0.0, 1.0);
   o->analytic = map.GetBool("analytic", o->analytic);
+  o->square_root_batch = map.GetBool("square_root_batch", o->square_root_batch);
 }
 
 void ReadBA(StrictYamlMap& map, WindowBAOptions* o) {
@@ -60,6 +61,8 @@ void ReadBA(StrictYamlMap& map, WindowBAOptions* o) {
   o->saturation = map.GetPositiveDouble("saturation", o->saturation);
   o->relative_eigenvalue_threshold =
       map.GetDoubleInRange("relative_eigenvalue_threshold", o->relative_eigenvalue_threshold, 0.0, 1.0);
+  o->marginalize_min_overlap = map.GetDoubleInRange("marginalize_min_overlap", o->marginalize_min_overlap, 0.0, 1.0);
+  o->square_root_batch = map.GetBool("square_root_batch", o->square_root_batch);
 }
 
 void ReadProjection(StrictYamlMap& map, ProjectionOptions* o) {
@@ -124,6 +127,7 @@ void WriteTracking(const TrackingOptions& o, YAML::Emitter& out) {
   Put(out, "min_residuals", o.min_residuals);
   Put(out, "min_inlier_fraction", o.min_inlier_fraction);
   PutBool(out, "analytic", o.analytic);
+  PutBool(out, "square_root_batch", o.square_root_batch);
   out << YAML::EndMap;
 }
 
@@ -137,6 +141,8 @@ void WriteBA(const WindowBAOptions& o, YAML::Emitter& out) {
   Put(out, "outlier_rms", o.outlier_rms);
   Put(out, "saturation", o.saturation);
   Put(out, "relative_eigenvalue_threshold", o.relative_eigenvalue_threshold);
+  Put(out, "marginalize_min_overlap", o.marginalize_min_overlap);
+  PutBool(out, "square_root_batch", o.square_root_batch);
   out << YAML::EndMap;
 }
 

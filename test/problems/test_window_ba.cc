@@ -110,6 +110,41 @@ TEST(WindowBA, SquareRootBatchesSolveLikeOneBlockPerObservation) {
   }
 }
 
+// DSO's rule: never the newest two; a keyframe that no longer sees what the
+// newest sees leaves first; otherwise the largest distance score.
+TEST(WindowBA, KeyframeToMarginalizeFollowsDSO) {
+  const Window& w = TheWindow();
+  WindowBA ba = w.Make(0.0, 0.0, 1);
+  const int n = static_cast<int>(ba.keyframes().size());
+  ASSERT_EQ(n, 6);
+  // The keyframes 2 frames apart overlap heavily with the newest.
+  for (int i = 0; i < n - 1; ++i) EXPECT_GT(ba.OverlapWithNewest(i), 0.3) << "keyframe " << i;
+  // The score, computed here from its definition.
+  std::vector<Eigen::Vector3d> p;
+  for (const WindowKeyframe& k : ba.keyframes()) p.push_back(PoseFromArray(k.T_w_b.data()).translation());
+  int expected = -1;
+  double best = -1.0;
+  for (int i = 0; i < n - 2; ++i) {
+    double sum = 0.0;
+    for (int j = 0; j < n - 2; ++j)
+      if (j != i) sum += 1.0 / ((p[i] - p[j]).norm() + 0.01);
+    const double score = std::sqrt((p[i] - p[n - 1]).norm()) * sum;
+    if (score > best) {
+      best = score;
+      expected = i;
+    }
+  }
+  EXPECT_EQ(ba.KeyframeToMarginalize(), ba.keyframes()[expected].id);
+  ASSERT_NE(expected, 2);  // so that the case below tests the overlap rule
+  // Turn keyframe 2 around (it no longer sees the newest's view): it leaves
+  // first, though it is neither the oldest nor the best scored.
+  WindowKeyframe* turned = ba.keyframe(ba.keyframes()[2].id);
+  const Eigen::Isometry3d T = PoseFromArray(turned->T_w_b.data());
+  turned->T_w_b = PoseToVector(T * MakeIsometry(SO3ExpQuaternion(Eigen::Vector3d(0, 0, M_PI)), Eigen::Vector3d::Zero()));
+  EXPECT_LT(ba.OverlapWithNewest(2), 0.05);
+  EXPECT_EQ(ba.KeyframeToMarginalize(), ba.keyframes()[2].id);
+}
+
 // Gauss-Newton step of H dx = -g with the oldest keyframe (the gauge) fixed.
 Eigen::VectorXd Step(const Eigen::MatrixXd& H, const Eigen::VectorXd& g) {
   const int n = static_cast<int>(g.size()) - 6;
