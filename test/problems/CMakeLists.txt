@@ -1,3 +1,4 @@
 pdlvo_add_gtest(test_brightness SOURCES test_brightness.cc LIBS pdlvo_problems)
 pdlvo_add_gtest(test_tracking_problem SOURCES test_tracking_problem.cc LIBS pdlvo_problems pdlvo_odometry pdlvo_synthetic)
 pdlvo_add_gtest(test_window_ba SOURCES test_window_ba.cc LIBS pdlvo_problems pdlvo_odometry pdlvo_synthetic)
+pdlvo_add_gtest(test_window_vs_batch SOURCES test_window_vs_batch.cc LIBS pdlvo_problems pdlvo_odometry pdlvo_synthetic)
