@@ -44,6 +44,7 @@ add_subdirectory(src/synthetic)
 add_subdirectory(factors)
 add_subdirectory(problems)
 add_subdirectory(src/odometry)
+add_subdirectory(src/lidar_reference)
 add_subdirectory(tools)
 
 include(CTest)

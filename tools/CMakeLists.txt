@@ -26,3 +26,6 @@ target_link_libraries(pdlvo_ba PRIVATE pdlvo_dataset_flags pdlvo_odometry pdlvo_
 add_executable(pdlvo_run pdlvo_run.cc)
 target_link_libraries(pdlvo_run PRIVATE pdlvo_dataset_flags pdlvo_odometry pdlvo_synthetic)
 target_compile_definitions(pdlvo_run PRIVATE PDLVO_DATA_DIR="${PDLVO_DATA_DIR}")
+
+add_executable(pdlvo_lidar_odometry pdlvo_lidar_odometry.cc)
+target_link_libraries(pdlvo_lidar_odometry PRIVATE pdlvo_dataset_flags pdlvo_lidar_reference pdlvo_odometry)

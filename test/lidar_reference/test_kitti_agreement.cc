@@ -1,0 +1,69 @@
+// The visual odometry against the LiDAR-only reference on the real KITTI
+// drive of ../shared/data/kitti_2011_09_26_sfnd (78 frames, no ground truth),
+// both run through their tools as the README shows.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "core/trajectory_association.h"
+#include "core/trajectory_io.h"
+#include "core/trajectory_metrics.h"
+#include "testing/flat_json.h"
+#include "testing/temp_dir.h"
+
+namespace pdlvo {
+namespace {
+
+const std::string kDrive = PDLVO_SHARED_DIR "/data/kitti_2011_09_26_sfnd";
+
+int RunCommand(const std::string& command) {
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST(KittiAgreement, VisualOdometryAgreesWithTheLidarReference) {
+  testing::TempDir dir;
+  ASSERT_EQ(RunCommand(std::string(PDLVO_BIN_DIR) + "/pdlvo_run --sequence=" + kDrive + " --format=kitti --out=" +
+                dir.File("vo") + " > /dev/null 2>&1"),
+            0);
+  // Both with their defaults, all 78 frames (about 5 s + 20 s on 2 cores).
+  ASSERT_EQ(RunCommand(std::string(PDLVO_BIN_DIR) + "/pdlvo_lidar_odometry --sequence=" + kDrive +
+                " --format=kitti --out=" + dir.File("lidar.tum") + " > /dev/null 2>&1"),
+            0);
+  const auto metrics = testing::ParseFlatJson(ReadText(dir.File("vo/metrics.json")));
+  EXPECT_EQ(metrics.at("frames"), "78");
+  EXPECT_EQ(metrics.at("tracked_frames"), "78");
+
+  const Trajectory lidar = ReadTumTrajectory(dir.File("lidar.tum"));
+  const Trajectory visual = ReadTumTrajectory(dir.File("vo/trajectory.tum"));
+  ASSERT_EQ(lidar.size(), 78u);
+  ASSERT_EQ(visual.size(), 78u);
+  const TrajectoryPair pairs = SelectPairs(lidar, visual, AssociateByTime(lidar, visual));
+  ASSERT_EQ(pairs.est.size(), 78u);
+  const ApeResult ape = ComputeApe(pairs.ref, pairs.est, Alignment::kSE3);
+  const double length_ratio = PathLength(visual) / PathLength(lidar);
+  std::printf("KITTI 78 frames: visual vs LiDAR APE rmse %.4f m (%.2f%% of %.2f m), max %.4f m, path ratio %.3f\n",
+              ape.stats.rmse, ape.rmse_percent, ape.path_length_m, ape.stats.max, length_ratio);
+  // Measured: rmse 0.080 m (0.96% of 8.41 m), max 0.237 m, ratio 0.955 (the visual run 4.5% shorter).
+  // The LiDAR path itself moves by 1% with its options (8.36-8.49 m); the bounds leave about twice
+  // the measured disagreement, and a visual run that lost scale or track fails them.
+  EXPECT_GT(ape.path_length_m, 7.5);
+  EXPECT_LT(ape.stats.rmse, 0.15);
+  EXPECT_LT(ape.stats.max, 0.40);
+  EXPECT_GT(length_ratio, 0.88);
+  EXPECT_LT(length_ratio, 1.05);
+}
+
+}  // namespace
+}  // namespace pdlvo

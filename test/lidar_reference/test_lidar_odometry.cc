@@ -1,0 +1,173 @@
+#include "lidar_reference/lidar_odometry.h"
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "core/errors.h"
+#include "core/sequence.h"
+#include "core/trajectory_association.h"
+#include "core/trajectory_io.h"
+#include "core/trajectory_metrics.h"
+#include "synthetic/synthesizer.h"
+#include "testing/temp_dir.h"
+
+namespace pdlvo {
+namespace {
+
+constexpr int kFrames = 60;
+
+// campus_day (HDL-32E), 60 frames (17 m) as the README's default run, rendered
+// at quarter size: the LiDAR sweeps do not depend on the image size, and the
+// small images keep the rendering short. (The world is laid out around the
+// frames rendered: a 30-frame campus has fewer structures across the path.)
+struct Rendered {
+  Rendered() {
+    synthetic::SynthesisOptions options;
+    options.frames = kFrames;
+    options.scale = 0.25;
+    synthetic::SynthesizeSequence(synthetic::ReadScenarioYaml(PDLVO_DATA_DIR "/scenarios/campus_day.yaml"),
+                                  dir.File("seq"), options);
+    reader = std::make_unique<SequenceReader>(dir.File("seq"));
+  }
+  testing::TempDir dir;
+  std::unique_ptr<SequenceReader> reader;
+};
+
+const Rendered& Campus() {
+  static const Rendered rendered;
+  return rendered;
+}
+
+Trajectory RunOdometry(const LidarOdometryOptions& options, int frames) {
+  const SequenceReader& reader = *Campus().reader;
+  LidarOdometry odometry(reader.rig().T_body_lidar, options);
+  Trajectory estimate;
+  for (int i = 0; i < frames; ++i) {
+    const Frame frame = reader.ReadFrame(i);
+    estimate.push_back({frame.timestamp, odometry.Process(frame.scan).T_w_b});
+  }
+  return estimate;
+}
+
+ApeResult Ate(const Trajectory& estimate) {
+  const Trajectory& gt = *Campus().reader->ground_truth();
+  const TrajectoryPair pairs = SelectPairs(gt, estimate, AssociateByTime(gt, estimate));
+  EXPECT_EQ(pairs.est.size(), estimate.size());
+  return ComputeApe(pairs.ref, pairs.est, Alignment::kSE3);
+}
+
+TEST(LidarOdometry, GicpFollowsTheGroundTruthOnCampusDay) {
+  const Trajectory estimate = RunOdometry(LidarOdometryOptions(), kFrames);
+  const ApeResult ape = Ate(estimate);
+  std::printf("gicp, campus_day %d frames: ATE %.4f m (%.3f%% of %.2f m), max %.4f m\n", kFrames, ape.stats.rmse,
+              ape.rmse_percent, ape.path_length_m, ape.stats.max);
+  EXPECT_GT(ape.path_length_m, 15.0);
+  // Measured 2.1 mm (0.012% of 17.25 m), against 13 mm for the visual odometry on the same
+  // sequence. 1 cm leaves a factor 5 and still fails a registration that lost the surfaces'
+  // fit (the voxels are 50 cm; drift from a biased or degenerate match grows past it in metres).
+  EXPECT_LT(ape.stats.rmse, 0.01);
+  EXPECT_NEAR(PathLength(estimate) / ape.path_length_m, 1.0, 0.01);
+  // The first pose is the world origin by definition.
+  EXPECT_TRUE(estimate.front().T_w_b.isApprox(Eigen::Isometry3d::Identity()));
+}
+
+TEST(LidarOdometry, NdtFollowsTheGroundTruthOnCampusDay) {
+  LidarOdometryOptions options;
+  options.method = RegistrationMethod::kNdt;
+  const ApeResult ape = Ate(RunOdometry(options, kFrames));
+  std::printf("ndt, campus_day %d frames: ATE %.4f m (%.3f%% of %.2f m)\n", kFrames, ape.stats.rmse,
+              ape.rmse_percent, ape.path_length_m);
+  // Measured 3.5 cm: NDT's 1 m cells fit the surfaces more coarsely than GICP's covariances.
+  EXPECT_LT(ape.stats.rmse, 0.07);
+}
+
+// Frame 10's scan, then the same scan seen from a body moved by a known
+// motion: registration must find that motion (no degeneracy, no sampling bias).
+// (NDT is not asked to: from identity it stays 0.38 m off this motion; it
+// needs the constant-velocity guess of a sequence.)
+void ExpectRecoversKnownMotion(RegistrationMethod method) {
+  const SequenceReader& reader = *Campus().reader;
+  const LidarScan scan = reader.ReadFrame(10).scan;
+  const Eigen::Isometry3d T_body_lidar = reader.rig().T_body_lidar;
+  Eigen::Isometry3d T_b0_b1 = Eigen::Isometry3d::Identity();
+  T_b0_b1.linear() = Eigen::AngleAxisd(3.0 * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T_b0_b1.translation() = Eigen::Vector3d(0.3, 0.1, 0.0);
+  // A point p_l0 seen from the moved LiDAR: p_l1 = T_l_b T_b1_b0 T_b_l p_l0.
+  const Eigen::Isometry3f T_l1_l0 = (T_body_lidar.inverse() * T_b0_b1.inverse() * T_body_lidar).cast<float>();
+  LidarScan moved = scan;
+  for (pcl::PointXYZI& p : moved.points.points) p.getVector3fMap() = T_l1_l0 * p.getVector3fMap();
+  LidarOdometryOptions options;
+  options.method = method;
+  LidarOdometry odometry(T_body_lidar, options);
+  odometry.Process(scan);
+  const LidarFrameResult r = odometry.Process(moved);
+  const Eigen::Isometry3d error = T_b0_b1.inverse() * r.T_w_b;
+  EXPECT_LT(error.translation().norm(), 0.01) << r.T_w_b.matrix();
+  EXPECT_LT(Eigen::AngleAxisd(error.rotation()).angle(), 0.1 * M_PI / 180.0);
+}
+
+TEST(LidarOdometry, GicpRecoversAKnownMotion) { ExpectRecoversKnownMotion(RegistrationMethod::kGicp); }
+
+TEST(LidarOdometry, IsDeterministic) {
+  const Trajectory a = RunOdometry(LidarOdometryOptions(), 6), b = RunOdometry(LidarOdometryOptions(), 6);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].T_w_b.matrix(), b[i].T_w_b.matrix()) << i;
+}
+
+TEST(LidarOdometry, RejectsBadOptionsAndEmptyScans) {
+  LidarOdometryOptions options;
+  options.voxel_m = 0.0;
+  EXPECT_THROW(LidarOdometry(Eigen::Isometry3d::Identity(), options), InputError);
+  options = LidarOdometryOptions();
+  options.map_keyframes = 0;
+  EXPECT_THROW(LidarOdometry(Eigen::Isometry3d::Identity(), options), InputError);
+  EXPECT_THROW(ParseRegistrationMethod("icp", "--method"), InputError);
+  LidarOdometry odometry(Eigen::Isometry3d::Identity(), LidarOdometryOptions());
+  EXPECT_THROW(odometry.Process(LidarScan()), InputError);
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+int RunTool(const testing::TempDir& dir, const std::string& args) {
+  const std::string command = std::string(PDLVO_BIN_DIR) + "/pdlvo_lidar_odometry " + args + " >'" +
+                              dir.File("stdout") + "' 2>'" + dir.File("stderr") + "'";
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(LidarOdometryTool, WritesTheTrajectoryAndTheAte) {
+  testing::TempDir dir;
+  ASSERT_EQ(RunTool(dir, "--sequence=" + Campus().dir.File("seq") + " --max_frames=5 --out=" + dir.File("l.tum")),
+            0)
+      << ReadText(dir.File("stderr"));
+  const Trajectory written = ReadTumTrajectory(dir.File("l.tum"));
+  ASSERT_EQ(written.size(), 5u);
+  EXPECT_DOUBLE_EQ(written[4].t, Campus().reader->stamps()[4].timestamp);
+  EXPECT_NE(ReadText(dir.File("stdout")).find("ATE (SE(3) aligned)"), std::string::npos);
+  EXPECT_NE(ReadText(dir.File("stderr")).find("\rpdlvo_lidar_odometry: frame 5/5"), std::string::npos);
+}
+
+TEST(LidarOdometryTool, BadInputIsOneLineAndExitOne) {
+  testing::TempDir dir;
+  EXPECT_EQ(RunTool(dir, "--sequence=" + Campus().dir.File("seq") + " --method=icp --out=" + dir.File("l.tum")), 1);
+  EXPECT_EQ(ReadText(dir.File("stderr")),
+            "pdlvo_lidar_odometry: error: --method must be 'gicp' or 'ndt', got 'icp'\n");
+  EXPECT_EQ(RunTool(dir, "--sequence=" + dir.File("nothing") + " --out=" + dir.File("l.tum")), 1);
+  const std::string err = ReadText(dir.File("stderr"));
+  EXPECT_NE(err.find(dir.File("nothing")), std::string::npos) << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+}
+
+}  // namespace
+}  // namespace pdlvo
