@@ -26,7 +26,12 @@ DEFINE_double(neighbour_radius, 4.0, "Radius (pixels) of the LiDAR neighbourhood
 DEFINE_double(occlusion_ratio, 0.1, "Drop a projection when one within --occlusion_radius is nearer by this fraction.");
 DEFINE_double(occlusion_radius, 1.0, "Radius (pixels) of the occlusion test.");
 DEFINE_string(json, "", "Write the results as JSON to this file.");
-DEFINE_string(overlay, "", "Write a PNG of all camera images with the selected points coloured by depth.");
+DEFINE_string(overlay, "", "Write a PNG of all camera images with the points coloured by depth (log scale,\n"
+                           "red 1 m to blue 50 m, with a colour bar).");
+DEFINE_string(overlay_points, "selected", "What --overlay draws: 'selected' (the keyframe points), or 'all' (every\n"
+                                          "LiDAR projection that survives the occlusion test as a dot, the selected\n"
+                                          "points as rings).");
+DEFINE_double(overlay_scale, 1.0, "Resize the --overlay image by this factor (area averaging), e.g. 0.7 for a README.");
 
 namespace {
 
@@ -43,24 +48,57 @@ pdlvo::Vector6d GroundTruthTwist(const pdlvo::Dataset& reader, int i) {
   return pdlvo::SE3Log(T_la_lb) / (gt[b].t - gt[a].t);
 }
 
-cv::Mat Overlay(const pdlvo::Frame& frame, const std::vector<pdlvo::DepthPoint>& points) {
+// Near = red, far = blue, on a log scale from 1 m to 50 m.
+cv::Scalar DepthColour(double depth) {
+  const double f = std::clamp(std::log(depth) / std::log(50.0), 0.0, 1.0);
+  cv::Mat1b level(1, 1, static_cast<uint8_t>(255 * (1.0 - f)));
+  cv::Mat colour;
+  cv::applyColorMap(level, colour, cv::COLORMAP_JET);
+  const cv::Vec3b c = colour.at<cv::Vec3b>(0, 0);
+  return cv::Scalar(c[0], c[1], c[2]);
+}
+
+// A strip under the images: the depth colours from 1 m to 50 m, labelled.
+cv::Mat DepthColourBar(int width) {
+  cv::Mat bar(28, width, CV_8UC3, cv::Scalar(255, 255, 255));
+  const int left = 40, right = width - 40;
+  for (int x = left; x < right; ++x) {
+    const double depth = std::exp(std::log(50.0) * (x - left) / (right - left - 1.0));
+    cv::line(bar, {x, 2}, {x, 12}, DepthColour(depth));
+  }
+  for (const double depth : {1.0, 2.0, 5.0, 10.0, 20.0, 50.0}) {
+    const int x = left + static_cast<int>(std::log(depth) / std::log(50.0) * (right - left - 1));
+    char label[16];
+    std::snprintf(label, sizeof label, "%g m", depth);
+    cv::putText(bar, label, {x - 10, 25}, cv::FONT_HERSHEY_SIMPLEX, 0.35, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  }
+  return bar;
+}
+
+cv::Mat Overlay(const pdlvo::Frame& frame, const std::vector<std::vector<pdlvo::LidarProjection>>& projections,
+                const std::vector<pdlvo::DepthPoint>& points, bool draw_projections) {
   std::vector<cv::Mat> tiles;
   for (std::size_t c = 0; c < frame.images.size(); ++c) {
     cv::Mat gray = pdlvo::ToGray8(frame.images[c]), bgr;
     cv::cvtColor(gray, bgr, cv::COLOR_GRAY2BGR);
+    if (draw_projections) {
+      for (const pdlvo::LidarProjection& p : projections[c])
+        cv::circle(bgr, cv::Point2d(p.pixel.x(), p.pixel.y()), 1, DepthColour(p.depth), cv::FILLED);
+    }
     for (const pdlvo::DepthPoint& p : points) {
       if (p.camera != static_cast<int>(c)) continue;
-      // Near = red, far = blue, on a log scale from 1 m to 50 m.
-      const double f = std::clamp(std::log(p.depth) / std::log(50.0), 0.0, 1.0);
-      cv::Mat1b level(1, 1, static_cast<uint8_t>(255 * (1.0 - f)));
-      cv::Mat colour;
-      cv::applyColorMap(level, colour, cv::COLORMAP_JET);
-      cv::circle(bgr, cv::Point2d(p.pixel.x(), p.pixel.y()), 2, colour.at<cv::Vec3b>(0, 0), cv::FILLED);
+      const cv::Point2d at(p.pixel.x(), p.pixel.y());
+      if (draw_projections) {
+        cv::circle(bgr, at, 3, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+      } else {
+        cv::circle(bgr, at, 2, DepthColour(p.depth), cv::FILLED);
+      }
     }
     tiles.push_back(bgr);
   }
-  cv::Mat out;
-  cv::hconcat(tiles, out);
+  cv::Mat images, out;
+  cv::hconcat(tiles, images);
+  cv::vconcat(images, DepthColourBar(images.cols), out);
   return out;
 }
 
@@ -69,7 +107,7 @@ cv::Mat Overlay(const pdlvo::Frame& frame, const std::vector<pdlvo::DepthPoint>&
 int main(int argc, char** argv) {
   pdlvo::tools::ParseFlags(&argc, &argv,
                            "pdlvo_associate --sequence=DIR [--format=auto|pdlvo|kitti|nclt] --frame=I [--rig=FILE]\n"
-                           "                [--json=FILE] [--overlay=FILE.png]\n"
+                           "                [--json=FILE] [--overlay=FILE.png [--overlay_points=selected|all] [--overlay_scale=F]]\n"
                            "Projects the frame's LiDAR scan into every camera, selects the keyframe points and\n"
                            "prints per camera: LiDAR points in view, selected points and, when the sequence has\n"
                            "ground-truth depth (pdlvo_synth --write_depth), the depth error of the selected points.",
@@ -79,6 +117,10 @@ int main(int argc, char** argv) {
     if (FLAGS_deskew != "none" && FLAGS_deskew != "groundtruth")
       throw pdlvo::InputError("--deskew must be 'none' or 'groundtruth', not '" + FLAGS_deskew + "'");
     if (FLAGS_points < 1) throw pdlvo::InputError("--points must be positive");
+    if (FLAGS_overlay_points != "selected" && FLAGS_overlay_points != "all")
+      throw pdlvo::InputError("--overlay_points must be 'selected' or 'all', not '" + FLAGS_overlay_points + "'");
+    if (!(FLAGS_overlay_scale > 0.0 && FLAGS_overlay_scale <= 1.0))
+      throw pdlvo::InputError("--overlay_scale must be within (0, 1]");
     const std::unique_ptr<pdlvo::Dataset> dataset = pdlvo::tools::OpenDatasetFromFlags(FLAGS_sequence);
     pdlvo::tools::ReportDataset(*dataset, "pdlvo_associate");
     const pdlvo::Dataset& reader = *dataset;
@@ -136,8 +178,13 @@ int main(int argc, char** argv) {
       json.AddInteger("selected_total", total);
       json.WriteFile(FLAGS_json);
     }
-    if (!FLAGS_overlay.empty() && !cv::imwrite(FLAGS_overlay, Overlay(frame, points)))
-      throw pdlvo::FileError(FLAGS_overlay, "cannot write overlay image");
+    if (!FLAGS_overlay.empty()) {
+      cv::Mat overlay = Overlay(frame, projections, points, FLAGS_overlay_points == "all");
+      if (FLAGS_overlay_scale < 1.0)
+        cv::resize(overlay, overlay, cv::Size(), FLAGS_overlay_scale, FLAGS_overlay_scale, cv::INTER_AREA);
+      if (!cv::imwrite(FLAGS_overlay, overlay, {cv::IMWRITE_PNG_COMPRESSION, 9}))
+        throw pdlvo::FileError(FLAGS_overlay, "cannot write overlay image");
+    }
     return 0;
   });
 }
