@@ -4,6 +4,8 @@ add_library(pdlvo_core
   pinhole_camera.cc
   rig.cc
   ncamera_import.cc
+  kalibr_import.cc
+  undistortion.cc
   yaml_util.cc
   image.cc
   image_pyramid.cc

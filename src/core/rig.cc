@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
@@ -25,6 +26,21 @@ std::vector<double> ToRowMajor(const Eigen::Isometry3d& T) {
   return m;
 }
 
+LensDistortion ReadDistortion(const YAML::Node& node, const std::string& where) {
+  StrictYamlMap map(node, where);
+  LensDistortion d;
+  d.model = ParseDistortionModel(map.GetString("model"), where + ": model");
+  const std::vector<double> k = map.GetDoubles("coefficients", 4);
+  std::copy(k.begin(), k.end(), d.coefficients.begin());
+  d.fx = map.GetDouble("fx");
+  d.fy = map.GetDouble("fy");
+  d.cx = map.GetDouble("cx");
+  d.cy = map.GetDouble("cy");
+  map.RejectUnknownKeys();
+  if (d.fx <= 0 || d.fy <= 0) throw InputError(where + ": fx and fy must be positive");
+  return d;
+}
+
 RigCamera ReadCamera(const YAML::Node& node, const std::string& where, const std::filesystem::path& folder) {
   StrictYamlMap map(node, where);
   RigCamera cam;
@@ -42,6 +58,7 @@ RigCamera ReadCamera(const YAML::Node& node, const std::string& where, const std
       RigidTransformFromRowMajor(map.GetDoubles("T_body_cam", 16), where + ": T_body_cam");
   cam.T_cam_body = T_body_cam.inverse();
   cam.mask_file = map.GetString("mask", "");
+  if (map.Has("distortion")) cam.distortion = ReadDistortion(map.GetNode("distortion"), where + ": distortion");
   map.RejectUnknownKeys();
   if (!cam.mask_file.empty()) {
     const std::string mask_path = (folder / cam.mask_file).string();
@@ -59,6 +76,16 @@ RigCamera ReadCamera(const YAML::Node& node, const std::string& where, const std
 }
 
 }  // namespace
+
+LensDistortion::Model ParseDistortionModel(const std::string& name, const std::string& where) {
+  if (name == "radtan") return LensDistortion::Model::kRadtan;
+  if (name == "equidistant") return LensDistortion::Model::kEquidistant;
+  throw InputError(where + ": distortion model must be 'radtan' or 'equidistant', got '" + name + "'");
+}
+
+std::string DistortionModelName(LensDistortion::Model model) {
+  return model == LensDistortion::Model::kRadtan ? "radtan" : "equidistant";
+}
 
 Eigen::Isometry3d RigidTransformFromRowMajor(const std::vector<double>& m, const std::string& where) {
   if (m.size() != 16) throw InputError(where + ": expected 16 numbers");
@@ -132,6 +159,17 @@ void WriteRigYaml(const Rig& rig, const std::string& path) {
     out << YAML::Key << "cy" << YAML::Value << K.cy;
     out << YAML::Key << "T_body_cam" << YAML::Value << YAML::Flow << ToRowMajor(cam.T_cam_body.inverse());
     if (!cam.mask_file.empty()) out << YAML::Key << "mask" << YAML::Value << cam.mask_file;
+    if (const std::optional<LensDistortion>& d = cam.distortion) {
+      out << YAML::Key << "distortion" << YAML::Value << YAML::BeginMap;
+      out << YAML::Key << "model" << YAML::Value << DistortionModelName(d->model);
+      out << YAML::Key << "coefficients" << YAML::Value << YAML::Flow
+          << std::vector<double>(d->coefficients.begin(), d->coefficients.end());
+      out << YAML::Key << "fx" << YAML::Value << d->fx;
+      out << YAML::Key << "fy" << YAML::Value << d->fy;
+      out << YAML::Key << "cx" << YAML::Value << d->cx;
+      out << YAML::Key << "cy" << YAML::Value << d->cy;
+      out << YAML::EndMap;
+    }
     out << YAML::EndMap;
   }
   out << YAML::EndSeq;

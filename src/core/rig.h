@@ -7,6 +7,8 @@
 // camera and T_body_lidar, as 4x4 row-major lists of 16 numbers.
 #include <opencv2/core.hpp>
 
+#include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,9 +17,27 @@
 
 namespace pdlvo {
 
+// The lens distortion of a camera's raw images. The rig's `intrinsics` are then
+// the pinhole camera of the undistorted images (same size); readers remap every
+// raw image into it once per frame (core/undistortion.h).
+struct LensDistortion {
+  enum class Model {
+    kRadtan,       // OpenCV's k1 k2 p1 p2 (Kalibr "radtan")
+    kEquidistant,  // OpenCV's fisheye k1 k2 k3 k4 (Kalibr "equidistant")
+  };
+  Model model = Model::kRadtan;
+  std::array<double, 4> coefficients{};
+  double fx = 0.0, fy = 0.0, cx = 0.0, cy = 0.0;  // of the raw images
+};
+
+// "radtan", "equidistant"; anything else raises InputError naming `where`.
+LensDistortion::Model ParseDistortionModel(const std::string& name, const std::string& where);
+std::string DistortionModelName(LensDistortion::Model model);
+
 struct RigCamera {
   std::string name;
-  PinholeCamera intrinsics;
+  PinholeCamera intrinsics;  // of the (undistorted) images the pipeline sees
+  std::optional<LensDistortion> distortion;
   Eigen::Isometry3d T_cam_body = Eigen::Isometry3d::Identity();
   // Optional validity mask (CV_8UC1, width x height, non-zero = valid); empty
   // means every pixel is valid. mask_file is the path as written in rig.yaml
@@ -38,6 +58,8 @@ struct Rig {
 // Reads rig.yaml; masks are loaded from files relative to its folder. Raises
 // InputError on a missing file, unknown key, non-finite number, non-rigid
 // transform, non-positive size or focal length, or a mask of the wrong size.
+// A camera's optional `distortion` map holds `model` (radtan | equidistant),
+// `coefficients` (4 numbers) and the raw images' `fx fy cx cy`.
 Rig ReadRigYaml(const std::string& path);
 
 // Writes rig.yaml with full double precision (masks are referenced, not copied).

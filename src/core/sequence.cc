@@ -87,6 +87,11 @@ SequenceReader::SequenceReader(const std::string& dir) : dir_(dir) {
   stamps_ = ReadFramesCsv((fs::path(dir) / "frames.csv").string());
   const std::string gt = (fs::path(dir) / "groundtruth.tum").string();
   if (fs::exists(gt)) ground_truth_ = ReadTumTrajectory(gt);
+  for (const RigCamera& camera : rig_.cameras) {
+    undistortion_.push_back(camera.distortion
+                                ? std::optional<UndistortionMap>(MakeUndistortionMap(camera.intrinsics, *camera.distortion))
+                                : std::nullopt);
+  }
 }
 
 std::string SequenceReader::Description() const {
@@ -114,6 +119,7 @@ Frame SequenceReader::ReadFrame(int i) const {
     const std::string path = ImagePath(c, frame.index);
     ImageF image = ReadGrayImage(path);
     CheckImageSize(image, rig_.cameras[c], path);
+    if (undistortion_[c]) image = Undistort(image, *undistortion_[c]);
     frame.images.push_back(std::move(image));
   }
   frame.scan = ReadPcdScan(ScanPath(frame.index));

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/dataset.h"
+#include "core/undistortion.h"
 
 namespace pdlvo {
 
@@ -31,9 +32,10 @@ class SequenceReader final : public Dataset {
   std::string ImagePath(int camera, int frame_index) const;
   std::string ScanPath(int frame_index) const;
 
-  // Loads frame number i (0-based position in frames.csv, not its index).
-  // Raises InputError on a missing or corrupt file or an image whose size does
-  // not match the rig.
+  // Loads frame number i (0-based position in frames.csv, not its index);
+  // images of cameras with a distortion in rig.yaml are undistorted into the
+  // rig's pinhole intrinsics. Raises InputError on a missing or corrupt file or
+  // an image whose size does not match the rig.
   Frame ReadFrame(int i) const override;
 
  private:
@@ -41,6 +43,7 @@ class SequenceReader final : public Dataset {
   Rig rig_;
   std::vector<FrameStamp> stamps_;
   std::optional<Trajectory> ground_truth_;
+  std::vector<std::optional<UndistortionMap>> undistortion_;  // per camera, computed once
 };
 
 class SequenceWriter {

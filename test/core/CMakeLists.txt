@@ -11,3 +11,5 @@ pdlvo_add_gtest(test_trajectory_io SOURCES test_trajectory_io.cc LIBS pdlvo_core
 pdlvo_add_gtest(test_umeyama SOURCES test_umeyama.cc LIBS pdlvo_core)
 pdlvo_add_gtest(test_trajectory_metrics SOURCES test_trajectory_metrics.cc LIBS pdlvo_core)
 pdlvo_add_gtest(test_ssc_pose SOURCES test_ssc_pose.cc LIBS pdlvo_core)
+pdlvo_add_gtest(test_kalibr_import SOURCES test_kalibr_import.cc LIBS pdlvo_core)
+add_dependencies(test_kalibr_import pdlvo_import_rig)
