@@ -27,9 +27,9 @@ constexpr int kFrames = 60;
 // small images keep the rendering short. (The world is laid out around the
 // frames rendered: a 30-frame campus has fewer structures across the path.)
 struct Rendered {
-  Rendered() {
+  explicit Rendered(int frames) {
     synthetic::SynthesisOptions options;
-    options.frames = kFrames;
+    options.frames = frames;
     options.scale = 0.25;
     synthetic::SynthesizeSequence(synthetic::ReadScenarioYaml(PDLVO_DATA_DIR "/scenarios/campus_day.yaml"),
                                   dir.File("seq"), options);
@@ -40,12 +40,19 @@ struct Rendered {
 };
 
 const Rendered& Campus() {
-  static const Rendered rendered;
+  static const Rendered rendered(kFrames);
+  return rendered;
+}
+
+// 6 frames, for the tests that need a sequence but not its length (ctest runs
+// every test in its own process, so each renders what it uses).
+const Rendered& ShortCampus() {
+  static const Rendered rendered(6);
   return rendered;
 }
 
 Trajectory RunOdometry(const LidarOdometryOptions& options, int frames) {
-  const SequenceReader& reader = *Campus().reader;
+  const SequenceReader& reader = frames <= 6 ? *ShortCampus().reader : *Campus().reader;
   LidarOdometry odometry(reader.rig().T_body_lidar, options);
   Trajectory estimate;
   for (int i = 0; i < frames; ++i) {
@@ -148,19 +155,19 @@ int RunTool(const testing::TempDir& dir, const std::string& args) {
 
 TEST(LidarOdometryTool, WritesTheTrajectoryAndTheAte) {
   testing::TempDir dir;
-  ASSERT_EQ(RunTool(dir, "--sequence=" + Campus().dir.File("seq") + " --max_frames=5 --out=" + dir.File("l.tum")),
+  ASSERT_EQ(RunTool(dir, "--sequence=" + ShortCampus().dir.File("seq") + " --max_frames=5 --out=" + dir.File("l.tum")),
             0)
       << ReadText(dir.File("stderr"));
   const Trajectory written = ReadTumTrajectory(dir.File("l.tum"));
   ASSERT_EQ(written.size(), 5u);
-  EXPECT_DOUBLE_EQ(written[4].t, Campus().reader->stamps()[4].timestamp);
+  EXPECT_DOUBLE_EQ(written[4].t, ShortCampus().reader->stamps()[4].timestamp);
   EXPECT_NE(ReadText(dir.File("stdout")).find("ATE (SE(3) aligned)"), std::string::npos);
   EXPECT_NE(ReadText(dir.File("stderr")).find("\rpdlvo_lidar_odometry: frame 5/5"), std::string::npos);
 }
 
 TEST(LidarOdometryTool, BadInputIsOneLineAndExitOne) {
   testing::TempDir dir;
-  EXPECT_EQ(RunTool(dir, "--sequence=" + Campus().dir.File("seq") + " --method=icp --out=" + dir.File("l.tum")), 1);
+  EXPECT_EQ(RunTool(dir, "--sequence=" + ShortCampus().dir.File("seq") + " --method=icp --out=" + dir.File("l.tum")), 1);
   EXPECT_EQ(ReadText(dir.File("stderr")),
             "pdlvo_lidar_odometry: error: --method must be 'gicp' or 'ndt', got 'icp'\n");
   EXPECT_EQ(RunTool(dir, "--sequence=" + dir.File("nothing") + " --out=" + dir.File("l.tum")), 1);
