@@ -11,6 +11,7 @@ add_library(pdlvo_core
   image_pyramid.cc
   lidar_scan_io.cc
   sequence.cc
+  dataset.cc
   open_dataset.cc
   kitti_calibration.cc
   kitti_oxts.cc

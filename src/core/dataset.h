@@ -45,4 +45,10 @@ class Dataset {
   virtual std::vector<std::string> Warnings() const { return {}; }
 };
 
+// Checks shared by the readers: InputError naming the dataset folder when
+// `i` is not a frame position, FileError naming the image when its size is
+// not the rig camera's.
+void CheckFramePosition(const std::string& dir, int i, int num_frames);
+void CheckImageSize(const ImageF& image, const RigCamera& camera, const std::string& path);
+
 }  // namespace pdlvo

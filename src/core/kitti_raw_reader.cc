@@ -222,20 +222,14 @@ std::string KittiRawReader::ScanPath(int number) const {
 }
 
 Frame KittiRawReader::ReadFrame(int i) const {
-  if (i < 0 || i >= num_frames())
-    throw InputError(dir_ + ": frame " + std::to_string(i) + " out of range (" + std::to_string(num_frames()) +
-                     " frames)");
+  CheckFramePosition(dir_, i, num_frames());
   Frame frame;
   frame.index = stamps_[i].index;
   frame.timestamp = stamps_[i].timestamp;
   for (int c = 0; c < rig_.num_cameras(); ++c) {
     const std::string path = ImagePath(c, frame.index);
     ImageF image = ReadGrayImage(path);
-    const PinholeCamera& K = rig_.cameras[c].intrinsics;
-    if (image.cols != K.width || image.rows != K.height)
-      throw FileError(path, "image is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
-                                " but the calibration says " + std::to_string(K.width) + "x" +
-                                std::to_string(K.height));
+    CheckImageSize(image, rig_.cameras[c], path);
     frame.images.push_back(std::move(image));
   }
   frame.scan = ReadKittiVelodyneBin(ScanPath(frame.index));

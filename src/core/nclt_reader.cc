@@ -192,9 +192,7 @@ std::string NcltReader::ScanPath(std::int64_t utime) const {
 }
 
 Frame NcltReader::ReadFrame(int i) const {
-  if (i < 0 || i >= num_frames())
-    throw InputError(dir_ + ": frame " + std::to_string(i) + " out of range (" + std::to_string(num_frames()) +
-                     " frames)");
+  CheckFramePosition(dir_, i, num_frames());
   Frame frame;
   frame.index = stamps_[i].index;
   frame.timestamp = stamps_[i].timestamp;

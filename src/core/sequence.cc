@@ -30,14 +30,6 @@ std::string Trim(const std::string& s) {
   return s.substr(begin, end - begin + 1);
 }
 
-void CheckImageSize(const ImageF& image, const RigCamera& camera, const std::string& path) {
-  if (image.cols != camera.intrinsics.width || image.rows != camera.intrinsics.height) {
-    std::ostringstream msg;
-    msg << "image is " << image.cols << "x" << image.rows << " but rig camera '" << camera.name << "' is "
-        << camera.intrinsics.width << "x" << camera.intrinsics.height;
-    throw FileError(path, msg.str());
-  }
-}
 
 }  // namespace
 
@@ -109,9 +101,7 @@ std::string SequenceReader::ScanPath(int frame_index) const {
 }
 
 Frame SequenceReader::ReadFrame(int i) const {
-  if (i < 0 || i >= num_frames())
-    throw InputError(dir_ + ": frame " + std::to_string(i) + " out of range (" + std::to_string(num_frames()) +
-                     " frames)");
+  CheckFramePosition(dir_, i, num_frames());
   Frame frame;
   frame.index = stamps_[i].index;
   frame.timestamp = stamps_[i].timestamp;
