@@ -19,6 +19,11 @@ endif()
 # alignment assumptions would then differ between us and them.
 add_compile_options(-Wall -Wextra)
 
+option(PDLVO_WERROR "Treat compiler warnings as errors" OFF)
+if(PDLVO_WERROR)
+  add_compile_options(-Werror)
+endif()
+
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
