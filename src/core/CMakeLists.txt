@@ -5,6 +5,7 @@ add_library(pdlvo_core
   rig.cc
   ncamera_import.cc
   yaml_util.cc
+  file_bytes.cc
   image.cc
   image_pyramid.cc
   lidar_scan_io.cc

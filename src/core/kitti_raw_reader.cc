@@ -80,7 +80,11 @@ std::string FindCalibDir(const std::string& dir, const std::string& calib_dir) {
 LidarScan ReadKittiVelodyneBin(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw FileError(path, fs::exists(path) ? "cannot open scan file" : "scan file does not exist");
-  const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return ParseKittiVelodyneBin(bytes, path);
+}
+
+LidarScan ParseKittiVelodyneBin(const std::string& bytes, const std::string& path) {
   if (bytes.size() % kRecordBytes != 0)
     throw FileError(path, "truncated KITTI scan: " + std::to_string(bytes.size()) +
                               " bytes is not a whole number of 16-byte records (float32 x y z reflectance)");
@@ -88,7 +92,7 @@ LidarScan ReadKittiVelodyneBin(const std::string& path) {
   const std::size_t n = bytes.size() / kRecordBytes;
   scan.points.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const unsigned char* record = bytes.data() + i * kRecordBytes;
+    const auto* record = reinterpret_cast<const unsigned char*>(bytes.data()) + i * kRecordBytes;
     pcl::PointXYZI p;
     p.x = LittleEndianFloat(record);
     p.y = LittleEndianFloat(record + 4);

@@ -65,6 +65,10 @@ class KittiRawReader final : public Dataset {
 // missing, not a whole number of 16-byte records, or holds a non-finite value.
 LidarScan ReadKittiVelodyneBin(const std::string& path);
 
+// The same from the bytes of a scan file held in memory; `path` only names it in
+// error messages.
+LidarScan ParseKittiVelodyneBin(const std::string& bytes, const std::string& path);
+
 // "2011-09-26 13:02:25.964389445" -> seconds since 1970-01-01 00:00 of that
 // clock time (KITTI writes local time; no time zone is applied). Raises
 // InputError prefixed with `where` on anything else.

@@ -1,12 +1,13 @@
 #include "core/lidar_scan_io.h"
 
-#include <pcl/PCLPointCloud2.h>
-#include <pcl/io/pcd_io.h>
+#include <pcl/io/lzf.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -19,6 +20,8 @@ namespace {
 // 128-beam LiDAR has a few million points).
 constexpr long long kMaxPoints = 1LL << 30;
 constexpr int kMaxFieldCount = 1 << 10;
+constexpr std::size_t kMaxFields = 1 << 10;
+constexpr std::uint32_t kMaxLzfExpansion = 100;
 
 // What a PCD header says (the lines up to and including DATA).
 struct PcdHeader {
@@ -37,7 +40,7 @@ std::vector<std::string> Tokens(const std::string& line) {
   return out;
 }
 
-PcdHeader ReadHeader(std::ifstream& in, const std::string& path) {
+PcdHeader ReadHeader(std::istringstream& in, const std::string& path) {
   PcdHeader h;
   std::string line;
   while (std::getline(in, line)) {
@@ -65,7 +68,7 @@ PcdHeader ReadHeader(std::ifstream& in, const std::string& path) {
         if (offset < 0) {
           // DATA was the last line, without a newline: no data follows.
           in.clear();
-          h.data_offset = static_cast<std::size_t>(std::filesystem::file_size(path));
+          h.data_offset = in.str().size();
         } else {
           h.data_offset = static_cast<std::size_t>(offset);
         }
@@ -82,6 +85,7 @@ PcdHeader ReadHeader(std::ifstream& in, const std::string& path) {
   if (h.fields.empty() || h.sizes.size() != h.fields.size() || h.types.size() != h.fields.size() ||
       h.counts.size() != h.fields.size())
     throw FileError(path, "PCD header: FIELDS, SIZE, TYPE and COUNT disagree");
+  if (h.fields.size() > kMaxFields) throw FileError(path, "PCD header: too many fields");
   for (std::size_t f = 0; f < h.fields.size(); ++f) {
     const int size = h.sizes[f];
     if (size != 1 && size != 2 && size != 4 && size != 8)
@@ -128,13 +132,47 @@ void AddPoint(const float* v, bool with_time, std::size_t i, const std::string& 
   if (with_time) scan->time.push_back(v[4]);
 }
 
+// The data of a binary_compressed PCD: after DATA, uint32 compressed size,
+// uint32 uncompressed size, then LZF data that holds the fields one after
+// another (each field for every point), as PCL writes it.
+std::vector<char> DecompressPcdFields(const std::string& bytes, const PcdHeader& h, const std::string& path) {
+  std::size_t step = 0;
+  for (std::size_t f = 0; f < h.fields.size(); ++f) step += static_cast<std::size_t>(h.sizes[f]) * h.counts[f];
+  if (h.points > 0 && step > std::numeric_limits<std::uint32_t>::max() / static_cast<std::size_t>(h.points))
+    throw FileError(path, "compressed PCD data does not match its header");
+  const std::size_t expected = static_cast<std::size_t>(h.points) * step;
+  const std::size_t available = bytes.size() >= h.data_offset ? bytes.size() - h.data_offset : 0;
+  std::uint32_t sizes[2];
+  if (available < sizeof sizes) throw FileError(path, "truncated PCD: no compressed data sizes");
+  std::memcpy(sizes, bytes.data() + h.data_offset, sizeof sizes);
+  const std::uint32_t compressed = sizes[0], uncompressed = sizes[1];
+  if (compressed > available - sizeof sizes) throw FileError(path, "truncated PCD: compressed data cut short");
+  if (uncompressed != expected) throw FileError(path, "compressed PCD data does not match its header");
+  // LZF expands at most about 100 times: a larger claim is not an LZF stream.
+  if (uncompressed / kMaxLzfExpansion > compressed) throw FileError(path, "cannot decompress PCD data");
+  std::vector<char> fields(expected);
+  if (expected == 0) return fields;
+  const unsigned int decoded =
+      pcl::lzfDecompress(bytes.data() + h.data_offset + sizeof sizes, compressed, fields.data(), uncompressed);
+  if (decoded != uncompressed) throw FileError(path, "cannot decompress PCD data");
+  return fields;
+}
+
 }  // namespace
 
 LidarScan ReadPcdScan(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) {
     throw FileError(path, std::filesystem::exists(path) ? "cannot open scan file" : "scan file does not exist");
   }
+  std::ostringstream bytes;
+  bytes << file.rdbuf();
+  if (file.bad()) throw FileError(path, "cannot read scan file");
+  return ParsePcdScan(bytes.str(), path);
+}
+
+LidarScan ParsePcdScan(const std::string& bytes, const std::string& path) {
+  std::istringstream in(bytes);
   const PcdHeader h = ReadHeader(in, path);
   int offsets[5];
   const char* names[5] = {"x", "y", "z", "intensity", "t"};
@@ -149,8 +187,7 @@ LidarScan ReadPcdScan(const std::string& path) {
   if (h.data == "binary") {
     std::size_t step = 0;
     for (std::size_t f = 0; f < h.fields.size(); ++f) step += static_cast<std::size_t>(h.sizes[f]) * h.counts[f];
-    const std::size_t file_size = std::filesystem::file_size(path);
-    const std::size_t available = file_size >= h.data_offset ? file_size - h.data_offset : 0;
+    const std::size_t available = bytes.size() >= h.data_offset ? bytes.size() - h.data_offset : 0;
     if (n > available / step) {
       std::ostringstream msg;
       msg << "truncated PCD: " << n << " points of " << step << " bytes need more than the " << available
@@ -158,12 +195,10 @@ LidarScan ReadPcdScan(const std::string& path) {
       throw FileError(path, msg.str());
     }
     scan.points.reserve(n);
-    std::vector<uint8_t> data(n * step);
-    in.read(reinterpret_cast<char*>(data.data()), static_cast<std::streamsize>(data.size()));
-    if (!in) throw FileError(path, "cannot read PCD data");
+    const char* data = bytes.data() + h.data_offset;
     for (std::size_t i = 0; i < n; ++i) {
       float v[5];
-      for (int f = 0; f < num; ++f) std::memcpy(&v[f], data.data() + i * step + offsets[f], 4);
+      for (int f = 0; f < num; ++f) std::memcpy(&v[f], data + i * step + offsets[f], 4);
       AddPoint(v, with_time, i, path, &scan);
     }
   } else if (h.data == "ascii") {
@@ -193,23 +228,11 @@ LidarScan ReadPcdScan(const std::string& path) {
     }
     if (i < n) throw FileError(path, "truncated PCD: " + std::to_string(i) + " of " + std::to_string(n) + " points");
   } else if (h.data == "binary_compressed") {
-    pcl::PCLPointCloud2 cloud;
-    int status = -1;
-    try {
-      status = pcl::PCDReader().read(path, cloud);
-    } catch (const std::exception&) {
-      status = -1;
-    }
-    if (status < 0) throw FileError(path, "cannot decompress PCD data");
-    if (static_cast<std::size_t>(cloud.width) * cloud.height != n || cloud.point_step < 4u * num ||
-        cloud.data.size() < n * cloud.point_step)
-      throw FileError(path, "compressed PCD data does not match its header");
-    for (int f = 0; f < num; ++f) {
-      if (offsets[f] + 4 > static_cast<int>(cloud.point_step)) throw FileError(path, "bad PCD field layout");
-    }
+    const std::vector<char> fields = DecompressPcdFields(bytes, h, path);
     for (std::size_t i = 0; i < n; ++i) {
       float v[5];
-      for (int f = 0; f < num; ++f) std::memcpy(&v[f], cloud.data.data() + i * cloud.point_step + offsets[f], 4);
+      // The fields one after another, each holding every point's value.
+      for (int f = 0; f < num; ++f) std::memcpy(&v[f], fields.data() + n * offsets[f] + i * 4, 4);
       AddPoint(v, with_time, i, path, &scan);
     }
   } else {

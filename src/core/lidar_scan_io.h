@@ -13,6 +13,10 @@ namespace pdlvo {
 // coordinates (missing returns of organised clouds) are dropped.
 LidarScan ReadPcdScan(const std::string& path);
 
+// The same from the bytes of a PCD file held in memory; `path` only names it in
+// error messages.
+LidarScan ParsePcdScan(const std::string& bytes, const std::string& path);
+
 // Binary PCD; the field t is written when the scan has times.
 void WritePcdScan(const LidarScan& scan, const std::string& path);
 

@@ -52,7 +52,11 @@ std::string FindCalibDir(const std::string& dir, const std::string& calib_dir) {
 LidarScan ReadNcltVelodyneSync(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw FileError(path, fs::exists(path) ? "cannot open scan file" : "scan file does not exist");
-  const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return ParseNcltVelodyneSync(bytes, path);
+}
+
+LidarScan ParseNcltVelodyneSync(const std::string& bytes, const std::string& path) {
   if (bytes.size() % kRecordBytes != 0)
     throw FileError(path,
                     "truncated velodyne_sync scan: " + std::to_string(bytes.size()) +
@@ -60,7 +64,7 @@ LidarScan ReadNcltVelodyneSync(const std::string& path) {
   LidarScan scan;
   scan.points.reserve(bytes.size() / kRecordBytes);
   for (std::size_t offset = 0; offset < bytes.size(); offset += kRecordBytes) {
-    const unsigned char* record = bytes.data() + offset;
+    const auto* record = reinterpret_cast<const unsigned char*>(bytes.data()) + offset;
     pcl::PointXYZI p;
     p.x = static_cast<float>(Metres(record));
     p.y = static_cast<float>(Metres(record + 2));

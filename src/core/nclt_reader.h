@@ -86,4 +86,8 @@ class NcltReader final : public Dataset {
 // missing or not a whole number of 8-byte records.
 LidarScan ReadNcltVelodyneSync(const std::string& path);
 
+// The same from the bytes of a scan file held in memory; `path` only names it in
+// error messages.
+LidarScan ParseNcltVelodyneSync(const std::string& bytes, const std::string& path);
+
 }  // namespace pdlvo

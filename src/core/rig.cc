@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/errors.h"
+#include "core/file_bytes.h"
 #include "core/yaml_util.h"
 
 namespace pdlvo {
@@ -15,7 +16,7 @@ namespace {
 
 constexpr double kRotationTolerance = 1e-5;
 
-Rig ReadRigYamlNodes(const std::string& path);
+Rig ReadRigYamlNodes(const YAML::Node& root, const std::string& path, const std::filesystem::path& folder);
 
 std::vector<double> ToRowMajor(const Eigen::Isometry3d& T) {
   std::vector<double> m(16);
@@ -46,6 +47,8 @@ RigCamera ReadCamera(const YAML::Node& node, const std::string& where, const std
   if (!cam.mask_file.empty()) {
     const std::string mask_path = (folder / cam.mask_file).string();
     if (!std::filesystem::exists(mask_path)) throw FileError(mask_path, "mask file does not exist (named by " + where + ")");
+    if (!std::filesystem::is_regular_file(mask_path))
+      throw FileError(mask_path, "mask is not a regular file (named by " + where + ")");
     cam.mask = cv::imread(mask_path, cv::IMREAD_GRAYSCALE);
     if (cam.mask.empty()) throw FileError(mask_path, "cannot decode mask image (named by " + where + ")");
     if (cam.mask.cols != K.width || cam.mask.rows != K.height) {
@@ -80,8 +83,12 @@ Eigen::Isometry3d RigidTransformFromRowMajor(const std::vector<double>& m, const
 }
 
 Rig ReadRigYaml(const std::string& path) {
+  return ParseRigYaml(ReadFileBytes(path), path, std::filesystem::path(path).parent_path().string());
+}
+
+Rig ParseRigYaml(const std::string& text, const std::string& path, const std::string& folder) {
   try {
-    return ReadRigYamlNodes(path);
+    return ReadRigYamlNodes(ParseYamlText(text, path), path, folder);
   } catch (const YAML::Exception& e) {
     throw FileError(path, std::string("malformed rig file: ") + e.what());
   }
@@ -89,10 +96,8 @@ Rig ReadRigYaml(const std::string& path) {
 
 namespace {
 
-Rig ReadRigYamlNodes(const std::string& path) {
-  const YAML::Node root = LoadYamlFile(path);
+Rig ReadRigYamlNodes(const YAML::Node& root, const std::string& path, const std::filesystem::path& folder) {
   StrictYamlMap map(root, path);
-  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
   Rig rig;
   const YAML::Node cameras = map.GetNode("cameras");
   if (!cameras.IsSequence() || cameras.size() == 0)

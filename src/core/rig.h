@@ -40,6 +40,10 @@ struct Rig {
 // transform, non-positive size or focal length, or a mask of the wrong size.
 Rig ReadRigYaml(const std::string& path);
 
+// The same from the text of a rig file held in memory: `path` only names it in
+// error messages, masks are loaded relative to `folder`.
+Rig ParseRigYaml(const std::string& text, const std::string& path, const std::string& folder);
+
 // Writes rig.yaml with full double precision (masks are referenced, not copied).
 void WriteRigYaml(const Rig& rig, const std::string& path);
 

@@ -42,8 +42,15 @@ void CheckImageSize(const ImageF& image, const RigCamera& camera, const std::str
 }  // namespace
 
 std::vector<FrameStamp> ReadFramesCsv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw FileError(path, "cannot open file");
+  std::ifstream file(path);
+  if (!file) throw FileError(path, "cannot open file");
+  std::ostringstream text;
+  text << file.rdbuf();
+  return ParseFramesCsv(text.str(), path);
+}
+
+std::vector<FrameStamp> ParseFramesCsv(const std::string& text, const std::string& path) {
+  std::istringstream in(text);
   std::string line;
   if (!std::getline(in, line) || Trim(line) != kFramesHeader)
     throw FileError(path, std::string("line 1: expected the header '") + kFramesHeader + "'");

@@ -16,6 +16,10 @@ namespace pdlvo {
 // header, a malformed row, non-increasing indices or timestamps.
 std::vector<FrameStamp> ReadFramesCsv(const std::string& path);
 
+// The same from the text of frames.csv held in memory; `path` only names it in
+// error messages.
+std::vector<FrameStamp> ParseFramesCsv(const std::string& text, const std::string& path);
+
 class SequenceReader final : public Dataset {
  public:
   // Reads rig.yaml, frames.csv and, when present, groundtruth.tum. Raises

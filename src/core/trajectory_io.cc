@@ -49,14 +49,22 @@ double ParseToken(const std::string& path, int line, int column,
   return value;
 }
 
-// Reads every data line of a text file as exactly `columns` numbers.
-std::vector<NumberRow> ReadNumberRows(const std::string& path, size_t columns,
-                                      const std::string& layout) {
+std::string ReadTextFile(const std::string& path) {
   std::ifstream in(path);
   if (!in) {
     throw FileError(path, std::string("cannot open file (") +
                               std::strerror(errno) + ")");
   }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw FileError(path, "read error");
+  return text.str();
+}
+
+// Reads every data line of a text as exactly `columns` numbers.
+std::vector<NumberRow> ReadNumberRows(const std::string& all_text, const std::string& path,
+                                      size_t columns, const std::string& layout) {
+  std::istringstream in(all_text);
   std::vector<NumberRow> rows;
   std::string text;
   for (int line = 1; std::getline(in, text); ++line) {
@@ -76,7 +84,6 @@ std::vector<NumberRow> ReadNumberRows(const std::string& path, size_t columns,
     }
     rows.push_back(std::move(row));
   }
-  if (in.bad()) throw FileError(path, "read error");
   if (rows.empty()) throw FileError(path, "no poses found");
   return rows;
 }
@@ -114,8 +121,16 @@ void WriteTumLine(const std::string& path, std::FILE* file, const StampedPose& p
 }  // namespace
 
 Trajectory ReadTumTrajectory(const std::string& path) {
+  return ParseTumTrajectory(ReadTextFile(path), path);
+}
+
+Trajectory ReadKittiTrajectory(const std::string& path) {
+  return ParseKittiTrajectory(ReadTextFile(path), path);
+}
+
+Trajectory ParseTumTrajectory(const std::string& text, const std::string& path) {
   Trajectory trajectory;
-  for (const NumberRow& row : ReadNumberRows(path, 8, "t tx ty tz qx qy qz qw")) {
+  for (const NumberRow& row : ReadNumberRows(text, path, 8, "t tx ty tz qx qy qz qw")) {
     const std::vector<double>& v = row.values;
     if (!trajectory.empty() && v[0] < trajectory.back().t) {
       throw FileError(path, LineError(row.line, "timestamp " + FormatNumber(v[0]) +
@@ -137,9 +152,9 @@ Trajectory ReadTumTrajectory(const std::string& path) {
   return trajectory;
 }
 
-Trajectory ReadKittiTrajectory(const std::string& path) {
+Trajectory ParseKittiTrajectory(const std::string& text, const std::string& path) {
   Trajectory trajectory;
-  for (const NumberRow& row : ReadNumberRows(path, 12, "row-major 3x4 [R|t]")) {
+  for (const NumberRow& row : ReadNumberRows(text, path, 12, "row-major 3x4 [R|t]")) {
     Eigen::Matrix<double, 3, 4, Eigen::RowMajor> m(row.values.data());
     const Eigen::Matrix3d R = m.leftCols<3>();
     const double orthogonality =

@@ -40,6 +40,11 @@ using FilePtr = std::unique_ptr<std::FILE, FileCloser>;
 Trajectory ReadTumTrajectory(const std::string& path);
 Trajectory ReadKittiTrajectory(const std::string& path);
 
+// The same from the text of a trajectory file held in memory; `source` names
+// it in error messages.
+Trajectory ParseTumTrajectory(const std::string& text, const std::string& path);
+Trajectory ParseKittiTrajectory(const std::string& text, const std::string& path);
+
 // Whole-file writers; they throw InputError if the file cannot be written.
 void WriteTumTrajectory(const std::string& path, const Trajectory& trajectory);
 void WriteKittiTrajectory(const std::string& path, const Trajectory& trajectory);

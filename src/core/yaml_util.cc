@@ -1,9 +1,9 @@
 #include "core/yaml_util.h"
 
+#include "core/file_bytes.h"
+
 #include <charconv>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <limits>
 #include <sstream>
 
@@ -18,19 +18,15 @@ std::string RangeText(const std::string& min, const std::string& max, bool unbou
 
 }  // namespace
 
-YAML::Node LoadYamlFile(const std::string& path) {
-  std::error_code error;
-  if (!std::filesystem::is_regular_file(path, error)) {
-    throw FileError(path, std::filesystem::exists(path, error) ? "not a regular file" : "cannot open file (does not exist)");
-  }
-  std::ifstream in(path);
-  if (!in) throw FileError(path, "cannot open file");
+YAML::Node LoadYamlFile(const std::string& path) { return ParseYamlText(ReadFileBytes(path), path); }
+
+YAML::Node ParseYamlText(const std::string& text, const std::string& source) {
   try {
-    return YAML::Load(in);
+    return YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw FileError(path, std::string("YAML syntax error: ") + e.what());
+    throw FileError(source, std::string("YAML syntax error: ") + e.what());
   } catch (const std::exception& e) {
-    throw FileError(path, std::string("cannot read file: ") + e.what());
+    throw FileError(source, std::string("cannot read YAML: ") + e.what());
   }
 }
 

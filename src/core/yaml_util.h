@@ -14,6 +14,9 @@ namespace pdlvo {
 // Parses a whole file; a missing file or a syntax error raises InputError.
 YAML::Node LoadYamlFile(const std::string& path);
 
+// Parses YAML text held in memory; `source` names it in error messages.
+YAML::Node ParseYamlText(const std::string& text, const std::string& source);
+
 // A YAML map whose keys are consumed one by one. `where` names the file and the
 // position inside it (e.g. "rig.yaml: cameras[2]") for error messages.
 class StrictYamlMap {

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <limits>
 
+#include "core/file_bytes.h"
 #include "core/yaml_util.h"
 #include "factors/loss_factory.h"
 
@@ -172,8 +173,12 @@ void WritePyramid(const PyramidOptions& o, YAML::Emitter& out) {
 }  // namespace
 
 OdometryOptions ReadOdometryConfig(const std::string& path) {
+  return ParseOdometryConfig(ReadFileBytes(path), path);
+}
+
+OdometryOptions ParseOdometryConfig(const std::string& text, const std::string& path) {
   OdometryOptions o;
-  StrictYamlMap map(LoadYamlFile(path), path);
+  StrictYamlMap map(ParseYamlText(text, path), path);
   ReadSection(map, "tracking", ReadTracking, &o.tracking);
   ReadSection(map, "ba", ReadBA, &o.ba);
   ReadSection(map, "projection", ReadProjection, &o.projection);

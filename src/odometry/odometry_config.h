@@ -25,6 +25,10 @@ namespace pdlvo {
 // number or a value out of its range.
 OdometryOptions ReadOdometryConfig(const std::string& path);
 
+// The same from the text of a config file held in memory; `path` only names it in
+// error messages.
+OdometryOptions ParseOdometryConfig(const std::string& text, const std::string& path);
+
 // Writes every option in the schema above, numbers in their shortest exact
 // form, so that ReadOdometryConfig gives back identical options. `comment`
 // (optional, may hold several lines) is written as a comment at the top.

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "core/errors.h"
+#include "core/file_bytes.h"
 #include "core/yaml_util.h"
 
 namespace pdlvo::synthetic {
@@ -64,7 +65,11 @@ double Scenario::ExposureFactor(int camera, int frame) const {
 }
 
 Scenario ReadScenarioYaml(const std::string& path) {
-  const YAML::Node root = LoadYamlFile(path);
+  return ParseScenarioYaml(ReadFileBytes(path), path, std::filesystem::path(path).parent_path().string());
+}
+
+Scenario ParseScenarioYaml(const std::string& text, const std::string& path, const std::string& folder) {
+  const YAML::Node root = ParseYamlText(text, path);
   try {
     StrictYamlMap map(root, path);
     Scenario sc;
@@ -73,8 +78,7 @@ Scenario ReadScenarioYaml(const std::string& path) {
     sc.frames = map.GetInt("frames");
     sc.rate_hz = map.GetDouble("rate_hz");
     if (sc.frames < 1 || sc.rate_hz <= 0) throw InputError(path + ": frames and rate_hz must be positive");
-    const std::filesystem::path folder = std::filesystem::path(path).parent_path();
-    sc.rig_file = (folder / map.GetString("rig")).lexically_normal().string();
+    sc.rig_file = (std::filesystem::path(folder) / map.GetString("rig")).lexically_normal().string();
     sc.rig = ReadRigYaml(sc.rig_file);
 
     {

@@ -47,4 +47,8 @@ struct Scenario {
 // unknown keys.
 Scenario ReadScenarioYaml(const std::string& path);
 
+// The same from the text of a scenario held in memory: `path` only names it in
+// error messages, the rig path is relative to `folder`.
+Scenario ParseScenarioYaml(const std::string& text, const std::string& path, const std::string& folder);
+
 }  // namespace pdlvo::synthetic
