@@ -24,6 +24,25 @@ if(PDLVO_WERROR)
   add_compile_options(-Werror)
 endif()
 
+# AddressSanitizer + UndefinedBehaviorSanitizer on everything built here (the
+# Debian libraries stay uninstrumented). Use a build dir of its own: build-asan.
+option(PDLVO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(PDLVO_SANITIZE)
+  set(PDLVO_SANITIZER_FLAGS
+    -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_compile_options(${PDLVO_SANITIZER_FLAGS})
+  add_link_options(${PDLVO_SANITIZER_FLAGS})
+  # Eigen assumes malloc is not 16-byte aligned under ASan and then frees with
+  # its own header; Debian's Ceres and PCL, built without ASan, allocate with
+  # plain malloc. Both sides must agree, or freeing their matrices overflows.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  # GCC's flow analysis under the sanitizers reports uninitialised members
+  # inside libstdc++'s <regex> that a plain build does not (a known false positive).
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
+endif()
+
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
