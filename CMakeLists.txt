@@ -43,6 +43,21 @@ if(PDLVO_SANITIZE)
   endif()
 endif()
 
+# libFuzzer targets in fuzz/ (clang++ only; build dir build-fuzz, see
+# scripts/run_fuzzers.sh). The libraries get coverage instrumentation and
+# ASan + UBSan; only the fuzz targets link libFuzzer's main.
+option(PDLVO_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang++)" OFF)
+if(PDLVO_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "PDLVO_FUZZ needs clang++ (-DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  set(PDLVO_FUZZ_FLAGS
+    -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_compile_options(${PDLVO_FUZZ_FLAGS})
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)  # as for PDLVO_SANITIZE
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
@@ -78,3 +93,7 @@ if(BUILD_TESTING)
 endif()
 
 add_subdirectory(bench)
+
+if(PDLVO_FUZZ)
+  add_subdirectory(fuzz)
+endif()

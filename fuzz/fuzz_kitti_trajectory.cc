@@ -1,0 +1,9 @@
+// KITTI trajectories.
+#include "core/trajectory_io.h"
+#include "parse_or_reject.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  return pdlvo::fuzz::ParseOrReject(data, size, [](const std::string& bytes) {
+    pdlvo::ParseKittiTrajectory(bytes, "trajectory.txt");
+  });
+}

@@ -1,0 +1,9 @@
+// KITTI velodyne_points/data/*.bin scans.
+#include "core/kitti_raw_reader.h"
+#include "parse_or_reject.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  return pdlvo::fuzz::ParseOrReject(data, size, [](const std::string& bytes) {
+    pdlvo::ParseKittiVelodyneBin(bytes, "scan.bin");
+  });
+}

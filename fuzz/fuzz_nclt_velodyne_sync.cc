@@ -1,0 +1,9 @@
+// NCLT velodyne_sync/*.bin scans.
+#include "core/nclt_reader.h"
+#include "parse_or_reject.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  return pdlvo::fuzz::ParseOrReject(data, size, [](const std::string& bytes) {
+    pdlvo::ParseNcltVelodyneSync(bytes, "scan.bin");
+  });
+}

@@ -1,0 +1,2 @@
+pdlvo_add_gtest(test_fuzz_regressions SOURCES test_fuzz_regressions.cc LIBS pdlvo_odometry pdlvo_synthetic)
+target_compile_definitions(test_fuzz_regressions PRIVATE PDLVO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
