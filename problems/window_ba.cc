@@ -81,6 +81,7 @@ std::vector<BlockT> Select(const Rig& rig, const std::vector<WindowKeyframe>& ke
   std::vector<double> rms;
   std::vector<std::array<double, kN>> target_values;
   std::vector<Eigen::Isometry3d> T_w_b;
+  T_w_b.reserve(keyframes.size());
   for (const WindowKeyframe& k : keyframes) T_w_b.push_back(PoseFromArray(k.T_w_b.data()));
   for (int s = 0; s < static_cast<int>(keyframes.size()); ++s) {
     for (const DepthPoint& dp : keyframes[s].points) {
@@ -296,6 +297,7 @@ void WindowBA::Linearize(int touching, Eigen::MatrixXd* H, Eigen::VectorXd* g) c
     const int blocks_of_prior = static_cast<int>(params.size());
     std::vector<Eigen::Matrix<double, Eigen::Dynamic, 7, Eigen::RowMajor>> Ja(blocks_of_prior, Eigen::MatrixXd(m, 7));
     std::vector<double*> jac;
+    jac.reserve(Ja.size());
     for (auto& J : Ja) jac.push_back(J.data());
     Eigen::VectorXd r(m);
     prior_->Evaluate(params.data(), r.data(), jac.data());

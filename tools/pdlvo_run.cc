@@ -56,7 +56,7 @@ double Seconds(std::chrono::steady_clock::time_point since) {
 }
 
 std::string DefaultSequence(const std::string& out) {
-  const std::string dir = (fs::path(out) / "default_sequence").string();
+  std::string dir = (fs::path(out) / "default_sequence").string();
   if (fs::exists(fs::path(dir) / "frames.csv") && fs::exists(fs::path(dir) / "meta.yaml")) return dir;
   const std::string scenario = (fs::path(PDLVO_DATA_DIR) / "scenarios" / "campus_day.yaml").string();
   std::fprintf(stderr, "pdlvo_run: no --sequence: rendering the built-in campus_day sequence into %s\n", dir.c_str());

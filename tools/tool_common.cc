@@ -22,7 +22,7 @@ std::vector<std::string> SplitCommas(const std::string& text) {
   std::vector<std::string> items;
   if (!text.empty() && text.back() == ',') {
     items = SplitCommas(text.substr(0, text.size() - 1));
-    items.push_back("");
+    items.emplace_back();
     return items;
   }
   std::stringstream in(text);

@@ -20,7 +20,7 @@ Rig ReadRigYamlNodes(const YAML::Node& root, const std::string& path, const std:
 
 std::vector<double> ToRowMajor(const Eigen::Isometry3d& T) {
   std::vector<double> m(16);
-  const Eigen::Matrix4d M = T.matrix();
+  const Eigen::Matrix4d& M = T.matrix();
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c) m[4 * r + c] = M(r, c);
   return m;

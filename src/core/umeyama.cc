@@ -40,7 +40,8 @@ UmeyamaResult UmeyamaAlignment(const Eigen::Matrix3Xd& x, const Eigen::Matrix3Xd
 
   const Eigen::JacobiSVD<Eigen::Matrix3d> svd(covariance,
                                               Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const Eigen::Vector3d d = svd.singularValues();
+  // A copy: with a reference GCC 12 -O3 reports the SVD's values as maybe-uninitialized.
+  const Eigen::Vector3d d = svd.singularValues();  // NOLINT(performance-unnecessary-copy-initialization)
   const int rank = (d.array() > std::numeric_limits<double>::epsilon()).count();
   if (rank < 2) {
     throw InputError("Umeyama alignment is degenerate: the points span less than a plane "

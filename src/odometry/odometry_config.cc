@@ -17,7 +17,7 @@ constexpr int kIntMax = std::numeric_limits<int>::max();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 std::string ReadLossName(StrictYamlMap& map, const std::string& default_name) {
-  const std::string name = map.GetString("loss", default_name);
+  std::string name = map.GetString("loss", default_name);
   const std::vector<std::string>& names = LossNames();
   if (std::find(names.begin(), names.end(), name) == names.end()) {
     std::string list;

@@ -56,7 +56,7 @@ cv::Mat3b ColourScale() {
 
 cv::Scalar ScaleColour(const cv::Mat3b& scale, double fraction) {
   const int i = std::clamp(static_cast<int>(std::lround(fraction * 255.0)), 0, 255);
-  const cv::Vec3b c = scale(i);
+  const cv::Vec3b& c = scale(i);
   return cv::Scalar(c[0], c[1], c[2]);
 }
 
@@ -167,13 +167,13 @@ cv::Mat3b DrawTrajectoryTopView(const Trajectory& estimate, const AteEvaluation*
   // Ground truth in the estimate's frame: the alignment maps estimate onto
   // ground truth (y = s R x + t), so x = R^T (y - t) / s.
   std::vector<Eigen::Vector2d> truth_xy, estimate_xy;
-  for (const StampedPose& pose : estimate) estimate_xy.push_back(pose.T_w_b.translation().head<2>());
+  for (const StampedPose& pose : estimate) estimate_xy.emplace_back(pose.T_w_b.translation().head<2>());
   std::vector<double> errors(estimate.size(), std::numeric_limits<double>::quiet_NaN());
   double max_error = 0.0;
   if (ate != nullptr) {
     const UmeyamaResult& a = ate->ape.alignment;
     for (const StampedPose& pose : ate->poses.ref)
-      truth_xy.push_back((a.rotation.transpose() * (pose.T_w_b.translation() - a.translation) / a.scale).head<2>());
+      truth_xy.emplace_back((a.rotation.transpose() * (pose.T_w_b.translation() - a.translation) / a.scale).head<2>());
     for (std::size_t k = 0; k < ate->pairs.size(); ++k) errors[ate->pairs[k].est] = ate->ape.errors[k];
     max_error = std::max(ate->ape.stats.max, 1e-6);
   }

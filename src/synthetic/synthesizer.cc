@@ -88,6 +88,7 @@ void SynthesizeSequence(const Scenario& scenario, const std::string& out_dir, co
   RenderOptions render = scenario.render;
   render.num_threads = options.num_threads;
   std::vector<CameraSensor> sensors;
+  sensors.reserve(rig.cameras.size());
   for (int c = 0; c < rig.num_cameras(); ++c) sensors.emplace_back(scenario.sensor, c, scenario.seed);
   const Eigen::Isometry3d T_w_scene = trajectory.T_scene_body(FrameTime(scenario, 0)).inverse();
   const Eigen::Isometry3d T_out_sensor = rig.T_body_lidar.inverse() * scenario.T_body_lidar_sensor;

@@ -2,6 +2,7 @@
 
 #include <glog/logging.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -52,9 +53,8 @@ class Builder {
   }
 
   bool InBlankRange(double along) const {
-    for (const auto& [a, b] : options_.blank_ranges_m)
-      if (along >= a && along <= b) return true;
-    return false;
+    return std::any_of(options_.blank_ranges_m.begin(), options_.blank_ranges_m.end(),
+                       [along](const auto& range) { return along >= range.first && along <= range.second; });
   }
 
   // Pose of a point at `along` metres of travel, `lateral` to the left.

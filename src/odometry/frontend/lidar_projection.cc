@@ -34,6 +34,8 @@ std::vector<std::vector<LidarProjection>> ProjectScan(const LidarScan& scan, con
       if (q.z() < options.min_depth_m || q.z() > options.max_depth_m) continue;
       const Eigen::Vector2d uv = K.Project(q);
       if (!K.IsInside(uv)) continue;
+      // uv >= 0 inside the image, so truncating uv + 0.5 rounds to the nearest pixel.
+      // NOLINTNEXTLINE(bugprone-incorrect-roundings)
       if (!cam.mask.empty() && cam.mask.at<uint8_t>(static_cast<int>(uv.y() + 0.5), static_cast<int>(uv.x() + 0.5)) == 0)
         continue;
       candidates.push_back({uv, q.z(), static_cast<int>(i)});
