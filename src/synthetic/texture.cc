@@ -198,7 +198,7 @@ struct Ctx {
 };
 
 // Area fractions of {n > t} for unit normal n (the noise is close to it).
-constexpr double kAbove0p8 = 0.212, kAbove1p0 = 0.166, kAbove1p2 = 0.115, kAbove1p5 = 0.070, kAbove2p0 = 0.021;
+constexpr double kAbove0p8 = 0.212, kAbove1p2 = 0.115, kAbove1p5 = 0.070, kAbove2p0 = 0.021;
 
 // ---------------------------------------------------------------- textures ---
 
