@@ -7,6 +7,7 @@ add_library(pdlvo_core
   kalibr_import.cc
   undistortion.cc
   yaml_util.cc
+  file_bytes.cc
   image.cc
   image_pyramid.cc
   lidar_scan_io.cc

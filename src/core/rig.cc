@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/errors.h"
+#include "core/file_bytes.h"
 #include "core/yaml_util.h"
 
 namespace pdlvo {
@@ -16,11 +17,11 @@ namespace {
 
 constexpr double kRotationTolerance = 1e-5;
 
-Rig ReadRigYamlNodes(const std::string& path);
+Rig ReadRigYamlNodes(const YAML::Node& root, const std::string& path, const std::filesystem::path& folder);
 
 std::vector<double> ToRowMajor(const Eigen::Isometry3d& T) {
   std::vector<double> m(16);
-  const Eigen::Matrix4d M = T.matrix();
+  const Eigen::Matrix4d& M = T.matrix();
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c) m[4 * r + c] = M(r, c);
   return m;
@@ -63,6 +64,8 @@ RigCamera ReadCamera(const YAML::Node& node, const std::string& where, const std
   if (!cam.mask_file.empty()) {
     const std::string mask_path = (folder / cam.mask_file).string();
     if (!std::filesystem::exists(mask_path)) throw FileError(mask_path, "mask file does not exist (named by " + where + ")");
+    if (!std::filesystem::is_regular_file(mask_path))
+      throw FileError(mask_path, "mask is not a regular file (named by " + where + ")");
     cam.mask = cv::imread(mask_path, cv::IMREAD_GRAYSCALE);
     if (cam.mask.empty()) throw FileError(mask_path, "cannot decode mask image (named by " + where + ")");
     if (cam.mask.cols != K.width || cam.mask.rows != K.height) {
@@ -107,8 +110,12 @@ Eigen::Isometry3d RigidTransformFromRowMajor(const std::vector<double>& m, const
 }
 
 Rig ReadRigYaml(const std::string& path) {
+  return ParseRigYaml(ReadFileBytes(path), path, std::filesystem::path(path).parent_path().string());
+}
+
+Rig ParseRigYaml(const std::string& text, const std::string& path, const std::string& folder) {
   try {
-    return ReadRigYamlNodes(path);
+    return ReadRigYamlNodes(ParseYamlText(text, path), path, folder);
   } catch (const YAML::Exception& e) {
     throw FileError(path, std::string("malformed rig file: ") + e.what());
   }
@@ -116,10 +123,8 @@ Rig ReadRigYaml(const std::string& path) {
 
 namespace {
 
-Rig ReadRigYamlNodes(const std::string& path) {
-  const YAML::Node root = LoadYamlFile(path);
+Rig ReadRigYamlNodes(const YAML::Node& root, const std::string& path, const std::filesystem::path& folder) {
   StrictYamlMap map(root, path);
-  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
   Rig rig;
   const YAML::Node cameras = map.GetNode("cameras");
   if (!cameras.IsSequence() || cameras.size() == 0)

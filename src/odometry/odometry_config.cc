@@ -6,6 +6,7 @@
 #include <fstream>
 #include <limits>
 
+#include "core/file_bytes.h"
 #include "core/yaml_util.h"
 #include "factors/loss_factory.h"
 
@@ -16,7 +17,7 @@ constexpr int kIntMax = std::numeric_limits<int>::max();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 std::string ReadLossName(StrictYamlMap& map, const std::string& default_name) {
-  const std::string name = map.GetString("loss", default_name);
+  std::string name = map.GetString("loss", default_name);
   const std::vector<std::string>& names = LossNames();
   if (std::find(names.begin(), names.end(), name) == names.end()) {
     std::string list;
@@ -178,8 +179,12 @@ void WritePyramid(const PyramidOptions& o, YAML::Emitter& out) {
 }  // namespace
 
 OdometryOptions ReadOdometryConfig(const std::string& path) {
+  return ParseOdometryConfig(ReadFileBytes(path), path);
+}
+
+OdometryOptions ParseOdometryConfig(const std::string& text, const std::string& path) {
   OdometryOptions o;
-  StrictYamlMap map(LoadYamlFile(path), path);
+  StrictYamlMap map(ParseYamlText(text, path), path);
   ReadSection(map, "tracking", ReadTracking, &o.tracking);
   ReadSection(map, "ba", ReadBA, &o.ba);
   ReadSection(map, "projection", ReadProjection, &o.projection);
