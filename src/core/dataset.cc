@@ -12,6 +12,12 @@ void CheckFramePosition(const std::string& dir, int i, int num_frames) {
                      " frames)");
 }
 
+Frame Dataset::ReadFrame(int i) const {
+  Frame frame = ReadFrameTolerant(i);
+  if (!frame.faults.empty()) throw InputError(frame.faults.front());
+  return frame;
+}
+
 void CheckImageSize(const ImageF& image, const RigCamera& camera, const std::string& path) {
   if (image.cols != camera.intrinsics.width || image.rows != camera.intrinsics.height)
     throw FileError(path, "image is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/errors.h"
 #include "core/frame.h"
 #include "core/rig.h"
 #include "core/trajectory.h"
@@ -33,9 +34,15 @@ class Dataset {
   // the first frame; the pdlvo format gives its groundtruth.tum as written.
   virtual const std::optional<Trajectory>& ground_truth() const = 0;
 
-  // Loads frame number i (0-based position in stamps()). Raises InputError on
-  // a missing or corrupt file, or an image whose size does not match the rig.
-  virtual Frame ReadFrame(int i) const = 0;
+  // Loads frame number i (0-based position in stamps()) as far as its files
+  // allow: an image that is missing, corrupt or of the wrong size is left
+  // empty, so is a missing or corrupt scan, and each such fault is a line of
+  // frame.faults. Raises InputError only when i is not a frame position.
+  virtual Frame ReadFrameTolerant(int i) const = 0;
+
+  // Loads frame number i whole: raises InputError with the first fault
+  // ReadFrameTolerant would record.
+  Frame ReadFrame(int i) const;
 
   // One line for a person: format, folder, frames, cameras, ground truth.
   virtual std::string Description() const = 0;
@@ -50,5 +57,17 @@ class Dataset {
 // not the rig camera's.
 void CheckFramePosition(const std::string& dir, int i, int num_frames);
 void CheckImageSize(const ImageF& image, const RigCamera& camera, const std::string& path);
+
+// Returns load(); when it raises InputError, appends the message to *faults
+// and returns an empty value instead. The readers load each file of a frame so.
+template <typename Load>
+auto LoadOrRecordFault(Load&& load, std::vector<std::string>* faults) -> decltype(load()) {
+  try {
+    return load();
+  } catch (const InputError& error) {
+    faults->push_back(error.what());
+    return {};
+  }
+}
 
 }  // namespace pdlvo

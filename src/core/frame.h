@@ -1,5 +1,6 @@
 #pragma once
 // One time step of a recording: an image per rig camera and a LiDAR sweep.
+#include <string>
 #include <vector>
 
 #include "core/image.h"
@@ -14,6 +15,9 @@ struct Frame {
   // image means the camera has no image in this frame.
   std::vector<ImageF> images;
   LidarScan scan;  // in the LiDAR frame
+  // What could not be loaded (an image or the scan missing, corrupt or of the
+  // wrong size), one "<file>: <problem>" each; that image or scan is empty.
+  std::vector<std::string> faults;
 };
 
 }  // namespace pdlvo

@@ -225,18 +225,22 @@ std::string KittiRawReader::ScanPath(int number) const {
   return (fs::path(dir_) / "velodyne_points" / "data" / (TenDigits(number) + ".bin")).string();
 }
 
-Frame KittiRawReader::ReadFrame(int i) const {
+Frame KittiRawReader::ReadFrameTolerant(int i) const {
   CheckFramePosition(dir_, i, num_frames());
   Frame frame;
   frame.index = stamps_[i].index;
   frame.timestamp = stamps_[i].timestamp;
   for (int c = 0; c < rig_.num_cameras(); ++c) {
-    const std::string path = ImagePath(c, frame.index);
-    ImageF image = ReadGrayImage(path);
-    CheckImageSize(image, rig_.cameras[c], path);
-    frame.images.push_back(std::move(image));
+    frame.images.push_back(LoadOrRecordFault(
+        [&] {
+          const std::string path = ImagePath(c, frame.index);
+          ImageF image = ReadGrayImage(path);
+          CheckImageSize(image, rig_.cameras[c], path);
+          return image;
+        },
+        &frame.faults));
   }
-  frame.scan = ReadKittiVelodyneBin(ScanPath(frame.index));
+  frame.scan = LoadOrRecordFault([&] { return ReadKittiVelodyneBin(ScanPath(frame.index)); }, &frame.faults);
   return frame;
 }
 

@@ -195,22 +195,26 @@ std::string NcltReader::ScanPath(std::int64_t utime) const {
   return (fs::path(dir_) / "velodyne_sync" / (std::to_string(utime) + ".bin")).string();
 }
 
-Frame NcltReader::ReadFrame(int i) const {
+Frame NcltReader::ReadFrameTolerant(int i) const {
   CheckFramePosition(dir_, i, num_frames());
   Frame frame;
   frame.index = stamps_[i].index;
   frame.timestamp = stamps_[i].timestamp;
   for (int c = 0; c < rig_.num_cameras(); ++c) {
-    const std::string path = ImagePath(c, utimes_[i]);
-    const ImageF raw = ReadGrayImage(path);
-    const cv::Mat1f& map_u = maps_[c].map_u;
-    if (raw.cols != map_u.cols || raw.rows != map_u.rows)
-      throw FileError(path, "image is " + std::to_string(raw.cols) + "x" + std::to_string(raw.rows) +
-                                " but its undistortion map is " + std::to_string(map_u.cols) + "x" +
-                                std::to_string(map_u.rows));
-    frame.images.push_back(NcltOutputImage(raw, maps_[c], options_.downscale, options_.upright));
+    frame.images.push_back(LoadOrRecordFault(
+        [&] {
+          const std::string path = ImagePath(c, utimes_[i]);
+          const ImageF raw = ReadGrayImage(path);
+          const cv::Mat1f& map_u = maps_[c].map_u;
+          if (raw.cols != map_u.cols || raw.rows != map_u.rows)
+            throw FileError(path, "image is " + std::to_string(raw.cols) + "x" + std::to_string(raw.rows) +
+                                      " but its undistortion map is " + std::to_string(map_u.cols) + "x" +
+                                      std::to_string(map_u.rows));
+          return NcltOutputImage(raw, maps_[c], options_.downscale, options_.upright);
+        },
+        &frame.faults));
   }
-  frame.scan = ReadNcltVelodyneSync(ScanPath(utimes_[i]));
+  frame.scan = LoadOrRecordFault([&] { return ReadNcltVelodyneSync(ScanPath(utimes_[i])); }, &frame.faults);
   return frame;
 }
 

@@ -57,7 +57,7 @@ class NcltReader final : public Dataset {
   const Rig& rig() const override { return rig_; }
   const std::vector<FrameStamp>& stamps() const override { return stamps_; }
   const std::optional<Trajectory>& ground_truth() const override { return ground_truth_; }
-  Frame ReadFrame(int i) const override;
+  Frame ReadFrameTolerant(int i) const override;
   std::string Description() const override;
   std::vector<std::string> Warnings() const override { return warnings_; }
 

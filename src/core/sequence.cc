@@ -107,19 +107,22 @@ std::string SequenceReader::ScanPath(int frame_index) const {
   return (fs::path(dir_) / "lidar" / (SixDigits(frame_index) + ".pcd")).string();
 }
 
-Frame SequenceReader::ReadFrame(int i) const {
+Frame SequenceReader::ReadFrameTolerant(int i) const {
   CheckFramePosition(dir_, i, num_frames());
   Frame frame;
   frame.index = stamps_[i].index;
   frame.timestamp = stamps_[i].timestamp;
   for (int c = 0; c < rig_.num_cameras(); ++c) {
-    const std::string path = ImagePath(c, frame.index);
-    ImageF image = ReadGrayImage(path);
-    CheckImageSize(image, rig_.cameras[c], path);
-    if (undistortion_[c]) image = Undistort(image, *undistortion_[c]);
-    frame.images.push_back(std::move(image));
+    frame.images.push_back(LoadOrRecordFault(
+        [&] {
+          const std::string path = ImagePath(c, frame.index);
+          ImageF image = ReadGrayImage(path);
+          CheckImageSize(image, rig_.cameras[c], path);
+          return undistortion_[c] ? Undistort(image, *undistortion_[c]) : image;
+        },
+        &frame.faults));
   }
-  frame.scan = ReadPcdScan(ScanPath(frame.index));
+  frame.scan = LoadOrRecordFault([&] { return ReadPcdScan(ScanPath(frame.index)); }, &frame.faults);
   return frame;
 }
 

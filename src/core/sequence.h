@@ -38,9 +38,8 @@ class SequenceReader final : public Dataset {
 
   // Loads frame number i (0-based position in frames.csv, not its index);
   // images of cameras with a distortion in rig.yaml are undistorted into the
-  // rig's pinhole intrinsics. Raises InputError on a missing or corrupt file or
-  // an image whose size does not match the rig.
-  Frame ReadFrame(int i) const override;
+  // rig's pinhole intrinsics.
+  Frame ReadFrameTolerant(int i) const override;
 
  private:
   std::string dir_;

@@ -367,6 +367,12 @@ TEST(KittiRawReader, MissingFilesAreErrorsNamingThem) {
   std::ofstream(fixture.drive + "/image_00/data/0000000002.png") << "not a png";
   EXPECT_EQ(ErrorOf([&] { reader.ReadFrame(2); }),
             fixture.drive + "/image_00/data/0000000002.png: cannot decode image (corrupt, truncated or not an image)");
+  const Frame partial = reader.ReadFrameTolerant(2);  // the image is lost, the scan is read
+  ASSERT_EQ(partial.faults.size(), 1u);
+  EXPECT_TRUE(partial.images[0].empty());
+  EXPECT_GT(partial.scan.size(), 0u);
+  EXPECT_EQ(reader.ReadFrameTolerant(1).faults.size(), 1u);
+  EXPECT_EQ(reader.ReadFrameTolerant(1).scan.size(), 0u);
   options.cameras = {1};
   EXPECT_EQ(ErrorOf([&] { KittiRawReader r(fixture.drive, options); }),
             fixture.drive + "/image_01/data: camera folder does not exist");

@@ -438,6 +438,13 @@ TEST(NcltReader, MissingImagesWindowAndBadInput) {
   EXPECT_NE(
       ErrorOf([&] { skipping.ReadFrame(1); }).find("Cam1/" + std::to_string(utimes[2]) + ".tiff: cannot decode image"),
       std::string::npos);
+  {
+    const Frame partial = skipping.ReadFrameTolerant(1);
+    ASSERT_EQ(partial.faults.size(), 1u);
+    EXPECT_EQ(partial.faults[0], ErrorOf([&] { skipping.ReadFrame(1); }));
+    EXPECT_TRUE(partial.images[0].empty());
+    EXPECT_GT(partial.scan.size(), 0u);
+  }
   NcltOptions bad = FullSize();
   bad.downscale = 3;
   EXPECT_EQ(ErrorOf([&] { NcltReader n(session, bad); }), "NCLT downscale must be 1 or 2, not 3");

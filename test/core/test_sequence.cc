@@ -192,6 +192,29 @@ TEST(Sequence, BadInputRaisesErrorsNamingTheFileAndTheFault) {
   EXPECT_THROW(reader.ReadFrame(3), InputError);
 }
 
+TEST(Sequence, TolerantReadKeepsWhatIsThereAndNamesWhatIsNot) {
+  testing::TempDir dir;
+  std::mt19937 rng(3);
+  const std::string seq = WriteSequence(dir, rng);
+  fs::remove(seq + "/cam1/000001.png");
+  std::ofstream(seq + "/lidar/000001.pcd") << "not a pcd at all\n";
+  const SequenceReader reader(seq);
+  const Frame whole = reader.ReadFrameTolerant(0);
+  EXPECT_TRUE(whole.faults.empty());
+  const Frame frame = reader.ReadFrameTolerant(1);
+  ASSERT_EQ(frame.faults.size(), 2u);
+  EXPECT_NE(frame.faults[0].find("cam1/000001.png: image file does not exist"), std::string::npos);
+  EXPECT_NE(frame.faults[1].find("lidar/000001.pcd: "), std::string::npos);
+  ASSERT_EQ(frame.images.size(), 2u);
+  EXPECT_EQ(frame.images[0].cols, 32);  // the camera that has its image keeps it
+  EXPECT_TRUE(frame.images[1].empty());
+  EXPECT_EQ(frame.scan.size(), 0u);
+  EXPECT_EQ(frame.index, whole.index + 1);
+  // The strict read raises the first of them.
+  EXPECT_EQ(ErrorOf([&] { reader.ReadFrame(1); }), frame.faults[0]);
+  EXPECT_THROW(reader.ReadFrameTolerant(3), InputError);  // not a frame: still an error
+}
+
 TEST(Sequence, FramesCsvFaults) {
   testing::TempDir dir;
   struct Case {
