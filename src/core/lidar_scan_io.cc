@@ -241,6 +241,14 @@ LidarScan ParsePcdScan(const std::string& bytes, const std::string& path) {
   return scan;
 }
 
+std::string BinaryPcdHeader(std::size_t points, bool with_time) {
+  const std::string n = std::to_string(points);
+  return std::string("# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\n") +
+         (with_time ? "FIELDS x y z intensity t\nSIZE 4 4 4 4 4\nTYPE F F F F F\nCOUNT 1 1 1 1 1\n"
+                    : "FIELDS x y z intensity\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\n") +
+         "WIDTH " + n + "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " + n + "\nDATA binary\n";
+}
+
 void WritePcdScan(const LidarScan& scan, const std::string& path) {
   const bool with_time = scan.has_time();
   if (with_time && scan.time.size() != scan.points.size())
@@ -249,10 +257,7 @@ void WritePcdScan(const LidarScan& scan, const std::string& path) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   if (!out) throw FileError(path, "cannot open for writing");
   const std::size_t n = scan.points.size();
-  out << "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\n"
-      << (with_time ? "FIELDS x y z intensity t\nSIZE 4 4 4 4 4\nTYPE F F F F F\nCOUNT 1 1 1 1 1\n"
-                    : "FIELDS x y z intensity\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\n")
-      << "WIDTH " << n << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << n << "\nDATA binary\n";
+  out << BinaryPcdHeader(n, with_time);
   const int num = with_time ? 5 : 4;
   std::vector<float> data(n * num);
   for (std::size_t i = 0; i < n; ++i) {

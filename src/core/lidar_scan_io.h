@@ -17,6 +17,10 @@ LidarScan ReadPcdScan(const std::string& path);
 // error messages.
 LidarScan ParsePcdScan(const std::string& bytes, const std::string& path);
 
+// The header of a binary PCD of `points` points with the float fields x y z
+// intensity (and t), up to and including "DATA binary\n".
+std::string BinaryPcdHeader(std::size_t points, bool with_time);
+
 // Binary PCD; the field t is written when the scan has times.
 void WritePcdScan(const LidarScan& scan, const std::string& path);
 

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <limits>
 
 #include "core/image_sampler.h"
@@ -31,9 +32,17 @@ struct MappedRun {
     synthetic::SynthesizeSequence(synthetic::ReadScenarioYaml(PDLVO_DATA_DIR "/scenarios/campus_day.yaml"),
                                   dir.File("seq"), options);
     reader = std::make_unique<SequenceReader>(dir.File("seq"));
-    Odometry odometry(reader->rig(), OdometryOptions());
-    for (int i = 0; i < reader->num_frames(); ++i) odometry.Process(reader->ReadFrame(i));
-    keyframes = odometry.Keyframes();
+    // A window of 2 so that 10 frames see keyframes leave it.
+    OdometryOptions odometry_options;
+    odometry_options.window_size = kWindow;
+    Odometry odometry(reader->rig(), odometry_options);
+    for (int i = 0; i < reader->num_frames(); ++i) {
+      made += odometry.Process(reader->ReadFrame(i)).keyframe;
+      for (Keyframe& k : odometry.TakeFinishedKeyframes()) keyframes.push_back(std::move(k));
+      most_held = std::max(most_held, odometry.Keyframes().size());
+    }
+    for (const Keyframe& k : odometry.Keyframes()) keyframes.push_back(k);
+    std::sort(keyframes.begin(), keyframes.end(), [](const Keyframe& a, const Keyframe& b) { return a.index < b.index; });
   }
   // The rendered depth (mm) of every camera.
   std::vector<cv::Mat> Depths(int frame) const {
@@ -46,7 +55,10 @@ struct MappedRun {
   }
   testing::TempDir dir;
   std::unique_ptr<SequenceReader> reader;
-  std::vector<Keyframe> keyframes;
+  static constexpr int kWindow = 2;
+  std::vector<Keyframe> keyframes;  // taken as they finished, then the rest; in time order
+  int made = 0;                      // frames that became keyframes
+  std::size_t most_held = 0;         // the most keyframes the odometry held after a frame
 };
 
 const MappedRun& Campus() {
@@ -82,6 +94,15 @@ std::vector<View> Views(const MappedRun& run, const Eigen::Vector3d& p_b, const 
   return views;
 }
 
+TEST(KeyframeMap, TheOdometryHoldsOnlyTheWindowWhenFinishedKeyframesAreTaken) {
+  const MappedRun& run = Campus();
+  EXPECT_EQ(run.keyframes.size(), static_cast<std::size_t>(run.made));  // none lost, none twice
+  for (std::size_t k = 1; k < run.keyframes.size(); ++k) EXPECT_LT(run.keyframes[k - 1].index, run.keyframes[k].index);
+  EXPECT_LE(run.most_held, static_cast<std::size_t>(MappedRun::kWindow));
+  // 10 frames make more keyframes than the window holds, or this proves nothing.
+  EXPECT_GT(run.made, MappedRun::kWindow);
+}
+
 TEST(KeyframeMap, IsReadBackWithEveryPoint) {
   const MappedRun& run = Campus();
   ASSERT_GE(run.keyframes.size(), 2u);
@@ -90,6 +111,7 @@ TEST(KeyframeMap, IsReadBackWithEveryPoint) {
   ASSERT_GT(total, 500u);
   testing::TempDir out;
   EXPECT_EQ(WriteKeyframeMap(run.keyframes, out.File("map.pcd")), total);
+  EXPECT_FALSE(std::filesystem::exists(out.File("map.pcd.part")));
   const LidarScan ours = ReadPcdScan(out.File("map.pcd"));
   ASSERT_EQ(ours.size(), total);
   pcl::PointCloud<pcl::PointXYZI> theirs;
