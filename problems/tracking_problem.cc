@@ -246,17 +246,30 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
       ceres::Solve(solver_options, &problem, &summary);
       stats.iterations += static_cast<int>(summary.iterations.size()) - 1;
       // RMSE per pattern pixel over the blocks at the solution.
+      // Explained variance per pair: 1 - sum r^2 / sum (target - pair mean)^2.
       double sq = 0.0;
       int inliers = 0;
       const Eigen::Isometry3d T_new = PoseFromArray(x.data());
+      Eigen::MatrixXd pair_sum = Eigen::MatrixXd::Zero(n, n), pair_sq = pair_sum, pair_count = pair_sum;
       for (std::size_t i = 0; i < blocks.size(); ++i) {
         double r[N];
         blocks[i].Residuals(Eigen::Vector3d(T_new * hosts[i]->p_bk), r);
         double block_sq = 0.0;
-        for (int m = 0; m < N; ++m) block_sq += r[m] * r[m];
+        for (int m = 0; m < N; ++m) {
+          block_sq += r[m] * r[m];
+          const double target = r[m] + blocks[i].a * blocks[i].host_intensities[m] + blocks[i].b;
+          pair_sum(hosts[i]->camera, targets[i]) += target;
+          pair_sq(hosts[i]->camera, targets[i]) += target * target;
+        }
+        pair_count(hosts[i]->camera, targets[i]) += N;
         sq += block_sq;
         inliers += block_sq <= N * 4.0 * options_.loss_scale * options_.loss_scale;
       }
+      double spread = 0.0;  // sum over pairs of (target - pair mean)^2
+      for (int j = 0; j < n; ++j)
+        for (int l = 0; l < n; ++l)
+          if (pair_count(j, l) > 0) spread += pair_sq(j, l) - pair_sum(j, l) * pair_sum(j, l) / pair_count(j, l);
+      result.explained_variance = spread > 0.0 ? 1.0 - sq / spread : 0.0;
       stats.rmse = std::sqrt(sq / (N * blocks.size()));
       result.inlier_fraction = static_cast<double>(inliers) / blocks.size();
       result.pair_residuals = Eigen::MatrixXi::Zero(n, n);
@@ -277,6 +290,9 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
     result.failure = "RMSE too high (" + std::to_string(finest.rmse) + ")";
   } else if (result.inlier_fraction < options_.min_inlier_fraction) {
     result.failure = "too few inliers (" + std::to_string(result.inlier_fraction) + ")";
+  } else if (!(result.explained_variance >= options_.min_explained_variance)) {
+    result.failure = "the keyframe does not explain the images (explained variance " +
+                     std::to_string(result.explained_variance) + ")";
   } else {
     result.success = true;
   }

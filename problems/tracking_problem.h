@@ -44,6 +44,13 @@ struct TrackingOptions {
   // Measured: wrong minima ended at 55-62%, good tracks at 69-93% (a 1 m
   // gap on campus_day at 69%).
   double min_inlier_fraction = 0.65;
+  // Verdict: failure when the keyframe's points explain less than this
+  // fraction of the variance of the target intensities (TrackingResult::
+  // explained_variance). Noise, as from a camera in the dark, passes the RMSE
+  // and inlier tests under a low brightness gain but explains nothing.
+  // Measured (60 frames of each scenario at half size, all cameras): tracked
+  // frames 0.69-0.93 except a few in fast_turns; all-dark frames -2.7.
+  double min_explained_variance = 0.3;
   bool analytic = true;              // analytic (fast) or automatic (reference) derivatives
   // All blocks as one Ceres residual block holding the square root of their
   // Gauss-Newton system (factors/square_root_batch.h; analytic only): the
@@ -67,6 +74,10 @@ struct TrackingResult {
   double rmse = 0.0;    // per pattern pixel, at the finest level
   int residuals = 0;    // blocks at the finest level
   double inlier_fraction = 0.0;  // of those blocks, per-pixel RMS below 2 x loss_scale
+  // 1 - (sum of squared residuals) / (sum of squared deviations of the target
+  // intensities from their pair's mean), finest level: how much of the
+  // images the keyframe's points explain (about 0 for noise).
+  double explained_variance = 0.0;
   int iterations = 0;
   double time_ms = 0.0;
   int guess = 0;        // which initial guess won

@@ -118,6 +118,21 @@ std::string AteText(const std::optional<pdlvo::AteEvaluation>& ate) {
   return text;
 }
 
+// Cameras as timing.csv lists them: "1;3".
+std::string CameraList(const std::vector<int>& cameras) {
+  std::string list;
+  for (int c : cameras) list += (list.empty() ? "" : ";") + std::to_string(c);
+  return list;
+}
+
+// The rig cameras without an image in `frame`.
+std::string MissingCameras(const pdlvo::Frame& frame) {
+  std::vector<int> missing;
+  for (std::size_t c = 0; c < frame.images.size(); ++c)
+    if (frame.images[c].empty()) missing.push_back(static_cast<int>(c));
+  return CameraList(missing);
+}
+
 // The progress line on stderr, redrawn in place at most every kProgressPeriodS.
 class ProgressLine {
  public:
@@ -174,26 +189,45 @@ int main(int argc, char** argv) {
     const std::string timing_path = (out / "timing.csv").string();
     std::FILE* timing = std::fopen(timing_path.c_str(), "w");
     if (timing == nullptr) throw pdlvo::FileError(timing_path, "cannot open for writing");
-    std::fprintf(timing, "index,timestamp,tracked,keyframe,track_ms,frontend_ms,ba_ms,frame_ms,rmse,inlier_fraction,guess\n");
+    std::fprintf(timing, "index,timestamp,tracked,keyframe,track_ms,frontend_ms,ba_ms,frame_ms,rmse,inlier_fraction,guess,"
+                         "explained_variance,missing_cameras,dark_cameras,scan_points\n");
     const std::optional<pdlvo::Trajectory>& ground_truth = reader.ground_truth();
     pdlvo::Trajectory estimate;
     std::vector<double> track_ms, ba_ms, frame_ms;
-    int tracked = 0;
+    int tracked = 0, frames_with_faults = 0;
+    // Keyframes are written out as their poses become final: the odometry
+    // keeps only the window, the run only the poses (for keyframes.tum, in
+    // time order at the end).
+    pdlvo::KeyframeMapWriter map_writer((out / "map.pcd").string());
+    pdlvo::Trajectory keyframes;
+    const auto write_keyframes = [&](const std::vector<pdlvo::Keyframe>& finished) {
+      for (const pdlvo::Keyframe& k : finished) {
+        map_writer.Add(k);
+        keyframes.push_back({k.timestamp, k.T_w_b});
+      }
+    };
     ProgressLine progress(end - FLAGS_start_frame);
     const auto run_start = std::chrono::steady_clock::now();
     std::signal(SIGINT, RequestStop);
     std::signal(SIGTERM, RequestStop);
     for (int i = FLAGS_start_frame; i < end && !stop_requested; ++i) {
-      const pdlvo::Frame frame = reader.ReadFrame(i);
+      // A missing or corrupt image or scan costs that image or scan, not the run.
+      const pdlvo::Frame frame = reader.ReadFrameTolerant(i);
+      for (const std::string& fault : frame.faults)
+        std::fprintf(stderr, "\rpdlvo_run: frame %d: %s; going on without it\n", frame.index, fault.c_str());
+      frames_with_faults += !frame.faults.empty();
       const auto start = std::chrono::steady_clock::now();
       const pdlvo::FrameResult r = odometry.Process(frame);
       frame_ms.push_back(1000.0 * Seconds(start));
       if (r.track_ms > 0) track_ms.push_back(r.track_ms);
       if (r.ba_ms > 0) ba_ms.push_back(r.ba_ms);
       tracked += r.tracked;
-      std::fprintf(timing, "%d,%.9f,%d,%d,%.3f,%.3f,%.3f,%.3f,%.4f,%.4f,%d\n", r.index, r.timestamp, r.tracked ? 1 : 0,
-                   r.keyframe ? 1 : 0, r.track_ms, r.frontend_ms, r.ba_ms, frame_ms.back(), r.tracking.rmse,
-                   r.tracking.inlier_fraction, r.tracking.guess);
+      write_keyframes(odometry.TakeFinishedKeyframes());
+      std::fprintf(timing, "%d,%.9f,%d,%d,%.3f,%.3f,%.3f,%.3f,%.4f,%.4f,%d,%.4f,%s,%s,%zu\n", r.index,
+                   r.timestamp, r.tracked ? 1 : 0, r.keyframe ? 1 : 0, r.track_ms, r.frontend_ms, r.ba_ms,
+                   frame_ms.back(), r.tracking.rmse, r.tracking.inlier_fraction, r.tracking.guess,
+                   r.tracking.explained_variance, MissingCameras(frame).c_str(), CameraList(r.dark_cameras).c_str(),
+                   frame.scan.size());
       std::fflush(timing);
       const pdlvo::StampedPose pose{r.timestamp, r.T_w_b};
       trajectory_writer.Append(pose);
@@ -206,10 +240,11 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, stop_requested ? "\npdlvo_run: stopped by a signal; writing the outputs\n" : "\n");
     std::fclose(timing);
 
-    pdlvo::Trajectory keyframes;
-    for (const pdlvo::Keyframe& k : odometry.Keyframes()) keyframes.push_back({k.timestamp, k.T_w_b});
+    write_keyframes(odometry.Keyframes());
+    std::sort(keyframes.begin(), keyframes.end(),
+              [](const pdlvo::StampedPose& a, const pdlvo::StampedPose& b) { return a.t < b.t; });
     pdlvo::WriteTumTrajectory((out / "keyframes.tum").string(), keyframes);
-    const std::size_t map_points = pdlvo::WriteKeyframeMap(odometry.Keyframes(), (out / "map.pcd").string());
+    const std::size_t map_points = map_writer.Finish();
     const std::optional<pdlvo::AteEvaluation> ate =
         ground_truth ? pdlvo::EvaluateAte(*ground_truth, estimate) : std::nullopt;
     pdlvo::WriteTrajectoryPlot(estimate, ate ? &*ate : nullptr, (out / "trajectory.png").string());
@@ -224,6 +259,7 @@ int main(int argc, char** argv) {
     pdlvo::JsonObjectWriter json;
     json.AddInteger("frames", static_cast<int64_t>(estimate.size()));
     json.AddInteger("tracked_frames", tracked);
+    json.AddInteger("frames_with_faults", frames_with_faults);
     json.AddInteger("keyframes", static_cast<int64_t>(keyframes.size()));
     json.AddInteger("map_points", static_cast<int64_t>(map_points));
     json.AddNumber("path_length_m", pdlvo::PathLength(estimate));

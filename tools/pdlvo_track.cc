@@ -105,8 +105,8 @@ int main(int argc, char** argv) {
     std::printf("%s%s\nT_cur_kf: t = [%.5f %.5f %.5f] m, q = [%.6f %.6f %.6f %.6f] (x y z w)\n",
                 r.success ? "tracking succeeded" : "tracking FAILED: ", r.failure.c_str(), t.x(), t.y(), t.z(), q.x(),
                 q.y(), q.z(), q.w());
-    std::printf("rmse %.3f over %d blocks (%.1f%% inliers), %d iterations, %.1f ms\n", r.rmse, r.residuals,
-                100.0 * r.inlier_fraction, r.iterations, r.time_ms);
+    std::printf("rmse %.3f over %d blocks (%.1f%% inliers), %d iterations, %.1f ms; explained variance %.3f\n",
+                r.rmse, r.residuals, 100.0 * r.inlier_fraction, r.iterations, r.time_ms, r.explained_variance);
     for (const auto& l : r.levels)
       std::printf("  level %d: %5d blocks, rmse %7.3f, %2d iterations, %.1f ms\n", l.level, l.residuals, l.rmse,
                   l.iterations, l.time_ms);
@@ -130,6 +130,7 @@ int main(int argc, char** argv) {
     json.AddNumber("time_ms", r.time_ms);
     json.AddNumber("rmse", r.rmse);
     json.AddNumber("inlier_fraction", r.inlier_fraction);
+    json.AddNumber("explained_variance", r.explained_variance);
     std::string pairs = "[";
     for (int j = 0; j < r.pair_residuals.rows(); ++j) {
       pairs += j == 0 ? "[" : ", [";

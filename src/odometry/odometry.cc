@@ -34,24 +34,26 @@ std::vector<KeyframePoint> BodyPoints(const std::vector<DepthPoint>& points, con
 Odometry::Odometry(const Rig& rig, const OdometryOptions& options)
     : rig_(rig), options_(options), tracker_(rig, options.tracking), window_(rig, options.ba) {}
 
-void Odometry::MakeKeyframe(const Frame& frame, const std::vector<ImagePyramid>& all_pyramids,
+bool Odometry::MakeKeyframe(const Frame& frame, const std::vector<ImagePyramid>& all_pyramids,
                             const Eigen::Isometry3d& T_w_b, bool restart_window, FrameResult* result) {
   const auto start = std::chrono::steady_clock::now();
-  // Cameras left out (options.tracking.cameras) give no points and no BA
-  // residuals, so the whole point budget goes to the cameras in use.
+  // Cameras left out (options.tracking.cameras, or without a usable image)
+  // give no points and no BA residuals, so the whole point budget goes to the
+  // cameras in use.
   std::vector<ImageF> images = frame.images;
   std::vector<ImagePyramid> pyramids = all_pyramids;
-  if (!options_.tracking.cameras.empty()) {
-    for (int c = 0; c < rig_.num_cameras(); ++c) {
-      const auto& used = options_.tracking.cameras;
-      if (std::find(used.begin(), used.end(), c) != used.end()) continue;
-      if (c < static_cast<int>(images.size())) images[c] = ImageF();
-      if (c < static_cast<int>(pyramids.size())) pyramids[c] = ImagePyramid();
-    }
+  const auto& used = options_.tracking.cameras;
+  for (int c = 0; c < rig_.num_cameras() && c < static_cast<int>(images.size()); ++c) {
+    const bool listed = used.empty() || std::find(used.begin(), used.end(), c) != used.end();
+    if (listed && pyramids[c].num_levels() > 0) continue;
+    images[c] = ImageF();
+    pyramids[c] = ImagePyramid();
   }
   const auto projections = ProjectScan(frame.scan, rig_, options_.projection);
   const std::vector<DepthPoint> points = SelectPoints(images, rig_, projections, options_.selection);
   result->frontend_ms = Millis(start);
+  result->keyframe_points = static_cast<int>(points.size());
+  if (result->keyframe_points < options_.min_keyframe_points) return false;
   keyframes_.push_back({frame.index, frame.timestamp, T_w_b, BodyPoints(points, images, rig_)});
   Eigen::Isometry3d pose = T_w_b;
   if (restart_window) window_ = WindowBA(rig_, options_.ba);
@@ -79,16 +81,25 @@ void Odometry::MakeKeyframe(const Frame& frame, const std::vector<ImagePyramid>&
   frames_since_keyframe_ = 0;
   result->keyframe = true;
   result->T_w_b = pose;
+  return true;
 }
 
 FrameResult Odometry::Process(const Frame& frame) {
   FrameResult result;
   result.index = frame.index;
   result.timestamp = frame.timestamp;
-  const std::vector<ImagePyramid> pyramids = BuildPyramids(frame.images, options_.pyramid);
+  std::vector<ImagePyramid> pyramids = BuildPyramids(frame.images, options_.pyramid);
+  for (int c = 0; c < static_cast<int>(pyramids.size()); ++c) {
+    const ImagePyramid& p = pyramids[c];
+    // The coarsest level has the image's mean at a fraction of the cost.
+    if (p.num_levels() == 0 || cv::mean(p.level(p.num_levels() - 1))[0] >= options_.min_image_mean) continue;
+    pyramids[c] = ImagePyramid();
+    result.dark_cameras.push_back(c);
+  }
   if (keyframe_id_ < 0) {
-    result.tracked = true;
-    MakeKeyframe(frame, pyramids, Eigen::Isometry3d::Identity(), false, &result);
+    // Until a frame has depth enough for the first keyframe, the frames stay
+    // at the origin, untracked; the first keyframe defines it.
+    result.tracked = MakeKeyframe(frame, pyramids, Eigen::Isometry3d::Identity(), false, &result);
     return result;
   }
   // Constant velocity: the last step's motion again.
@@ -122,6 +133,17 @@ FrameResult Odometry::Process(const Frame& frame) {
     velocity_ = velocity;
   }
   return result;
+}
+
+std::vector<Keyframe> Odometry::TakeFinishedKeyframes() {
+  const auto in_window = [this](const Keyframe& k) {
+    const auto& window = window_.keyframes();
+    return std::any_of(window.begin(), window.end(), [&](const WindowKeyframe& w) { return w.id == k.index; });
+  };
+  std::vector<Keyframe> finished, kept;
+  for (Keyframe& k : keyframes_) (in_window(k) ? kept : finished).push_back(std::move(k));
+  keyframes_ = std::move(kept);
+  return finished;
 }
 
 void Odometry::UpdateKeyframePoses() {

@@ -4,6 +4,7 @@
 // keyframe when the view changed enough (LiDAR depth for its points), refine
 // the window of keyframes by bundle adjustment, marginalise the oldest, and
 // output T_w_body of every frame (w = body frame of the first frame).
+// Frames with missing images or scans go through: what is there is used.
 #include <memory>
 #include <vector>
 
@@ -32,6 +33,15 @@ struct OdometryOptions {
   double keyframe_rotation_deg = 15.0;
   double keyframe_inlier_fraction = 0.8;
   int max_keyframe_gap = 8;
+  // A frame becomes a keyframe only with at least this many points with depth
+  // (an empty scan, all cameras dark): otherwise the newest keyframe stays and
+  // the next frame tries again.
+  int min_keyframe_points = 100;
+  // A camera whose image has a mean intensity below this (0..255) is in the
+  // dark (a lens cap, a tunnel, a failed exposure) and is left out of the
+  // frame as if it had no image: its noise would pass for texture. Measured:
+  // an all-dark synthetic camera 8.5, the scenarios' images 110-145.
+  double min_image_mean = 20.0;
   // Accept the first guess that tracks with an RMSE of at most good_rmse_factor
   // x the previous frame's (good_rmse before the first track); otherwise try
   // all guesses and keep the lowest RMSE. An absolute threshold fails both
@@ -57,6 +67,8 @@ struct FrameResult {
   Eigen::Isometry3d T_w_b = Eigen::Isometry3d::Identity();
   bool tracked = false;   // false: the pose is the motion prediction
   bool keyframe = false;
+  int keyframe_points = 0;  // points with depth a keyframe attempt found (0: none tried)
+  std::vector<int> dark_cameras;  // left out: mean intensity below min_image_mean
   TrackingResult tracking;
   double track_ms = 0.0, frontend_ms = 0.0, ba_ms = 0.0;
 };
@@ -82,12 +94,20 @@ class Odometry {
 
   FrameResult Process(const Frame& frame);
 
-  // Every keyframe made so far, oldest first (those in the window as the BA
-  // left them).
+  // The keyframes not yet taken by TakeFinishedKeyframes, oldest first: those
+  // in the window as the BA left them, and those that left it since.
   const std::vector<Keyframe>& Keyframes() const { return keyframes_; }
 
+  // Hands over the keyframes whose pose is final (marginalised, or left in a
+  // window that a lost track restarted; every keyframe without BA), oldest
+  // first. A caller that takes them after every frame keeps the odometry's
+  // memory to the window, however long the run.
+  std::vector<Keyframe> TakeFinishedKeyframes();
+
  private:
-  void MakeKeyframe(const Frame& frame, const std::vector<ImagePyramid>& pyramids, const Eigen::Isometry3d& T_w_b,
+  // False, changing nothing, when the frame has fewer than
+  // options_.min_keyframe_points points with depth.
+  bool MakeKeyframe(const Frame& frame, const std::vector<ImagePyramid>& pyramids, const Eigen::Isometry3d& T_w_b,
                     bool restart_window, FrameResult* result);
   // Copies the window's poses into keyframes_.
   void UpdateKeyframePoses();

@@ -48,6 +48,7 @@ void ReadTracking(StrictYamlMap& map, TrackingOptions* o) {
   o->max_rmse = map.GetPositiveDouble("max_rmse", o->max_rmse);
   o->min_residuals = map.GetIntInRange("min_residuals", o->min_residuals, 1, kIntMax);
   o->min_inlier_fraction = map.GetDoubleInRange("min_inlier_fraction", o->min_inlier_fraction, 0.0, 1.0);
+  o->min_explained_variance = map.GetDoubleInRange("min_explained_variance", o->min_explained_variance, -1e9, 1.0);
   o->analytic = map.GetBool("analytic", o->analytic);
   o->square_root_batch = map.GetBool("square_root_batch", o->square_root_batch);
 }
@@ -127,6 +128,7 @@ void WriteTracking(const TrackingOptions& o, YAML::Emitter& out) {
   Put(out, "max_rmse", o.max_rmse);
   Put(out, "min_residuals", o.min_residuals);
   Put(out, "min_inlier_fraction", o.min_inlier_fraction);
+  Put(out, "min_explained_variance", o.min_explained_variance);
   PutBool(out, "analytic", o.analytic);
   PutBool(out, "square_root_batch", o.square_root_batch);
   out << YAML::EndMap;
@@ -197,6 +199,8 @@ OdometryOptions ParseOdometryConfig(const std::string& text, const std::string& 
   o.keyframe_rotation_deg = map.GetPositiveDouble("keyframe_rotation_deg", o.keyframe_rotation_deg);
   o.keyframe_inlier_fraction = map.GetDoubleInRange("keyframe_inlier_fraction", o.keyframe_inlier_fraction, 0.0, 1.0);
   o.max_keyframe_gap = map.GetIntInRange("max_keyframe_gap", o.max_keyframe_gap, 1, kIntMax);
+  o.min_keyframe_points = map.GetIntInRange("min_keyframe_points", o.min_keyframe_points, 1, kIntMax);
+  o.min_image_mean = map.GetDoubleInRange("min_image_mean", o.min_image_mean, 0.0, 255.0);
   o.good_rmse = map.GetPositiveDouble("good_rmse", o.good_rmse);
   o.good_rmse_factor = map.GetPositiveDouble("good_rmse_factor", o.good_rmse_factor);
   map.RejectUnknownKeys();
@@ -219,6 +223,8 @@ void WriteOdometryConfig(const OdometryOptions& o, const std::string& path, cons
   Put(out, "keyframe_rotation_deg", o.keyframe_rotation_deg);
   Put(out, "keyframe_inlier_fraction", o.keyframe_inlier_fraction);
   Put(out, "max_keyframe_gap", o.max_keyframe_gap);
+  Put(out, "min_keyframe_points", o.min_keyframe_points);
+  Put(out, "min_image_mean", o.min_image_mean);
   Put(out, "good_rmse", o.good_rmse);
   Put(out, "good_rmse_factor", o.good_rmse_factor);
   out << YAML::EndMap;

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "core/lidar_scan_io.h"
@@ -192,6 +193,55 @@ TEST(PdlvoRun, WithoutGroundTruthWritesNoGroundTruthFigures) {
   const cv::Mat plot = cv::imread(dir.File("o/trajectory.png"), cv::IMREAD_COLOR);
   ASSERT_FALSE(plot.empty());
   EXPECT_EQ(plot.cols, 1200);
+}
+
+// The timing.csv row of frame `index`, as column -> value.
+std::map<std::string, std::string> TimingRow(const std::string& csv, int index) {
+  std::istringstream in(csv);
+  std::string header, line;
+  std::getline(in, header);
+  const auto split = [](const std::string& text) {
+    std::vector<std::string> cells;
+    std::stringstream cell_stream(text);
+    std::string cell;
+    while (std::getline(cell_stream, cell, ',')) cells.push_back(cell);
+    if (!text.empty() && text.back() == ',') cells.emplace_back();
+    return cells;
+  };
+  const std::vector<std::string> names = split(header);
+  while (std::getline(in, line)) {
+    const std::vector<std::string> cells = split(line);
+    if (cells.empty() || cells[0] != std::to_string(index)) continue;
+    std::map<std::string, std::string> row;
+    for (std::size_t i = 0; i < names.size() && i < cells.size(); ++i) row[names[i]] = cells[i];
+    return row;
+  }
+  ADD_FAILURE() << "no row for frame " << index;
+  return {};
+}
+
+TEST(PdlvoRun, AMissingImageOrACorruptScanCostsOnlyItself) {
+  TempDir dir;
+  std::filesystem::copy(Sequence(), dir.File("seq"), std::filesystem::copy_options::recursive);
+  std::filesystem::remove(dir.File("seq/cam2/000003.png"));
+  std::filesystem::resize_file(dir.File("seq/lidar/000005.pcd"), 300);
+  const RunResult run = RunTool(dir, "--sequence=" + dir.File("seq"));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.err.find("pdlvo_run: frame 3: " + dir.File("seq/cam2/000003.png") +
+                         ": image file does not exist; going on without it"),
+            std::string::npos)
+      << run.err;
+  EXPECT_NE(run.err.find("pdlvo_run: frame 5: " + dir.File("seq/lidar/000005.pcd")), std::string::npos) << run.err;
+  EXPECT_EQ(ReadTumTrajectory(dir.File("o/trajectory.tum")).size(), 8u);  // complete
+  const std::string timing = ReadText(dir.File("o/timing.csv"));
+  EXPECT_EQ(TimingRow(timing, 3)["missing_cameras"], "2");
+  EXPECT_EQ(TimingRow(timing, 3)["tracked"], "1");  // four cameras of five track
+  EXPECT_EQ(TimingRow(timing, 4)["missing_cameras"], "");
+  EXPECT_EQ(TimingRow(timing, 5)["scan_points"], "0");
+  EXPECT_NE(TimingRow(timing, 4)["scan_points"], "0");
+  const auto metrics = ParseFlatJson(ReadText(dir.File("o/metrics.json")));
+  EXPECT_EQ(metrics.at("frames_with_faults"), "2");
+  EXPECT_EQ(metrics.at("tracked_frames"), "8");
 }
 
 }  // namespace

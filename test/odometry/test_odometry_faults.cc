@@ -1,0 +1,116 @@
+// The odometry through faults of a recording: a camera's image missing or
+// corrupt, scans missing, all cameras dark for a few frames. The run goes on
+// with what is there, and the trajectory stays complete and accurate.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "core/sequence.h"
+#include "core/trajectory_association.h"
+#include "core/trajectory_metrics.h"
+#include "odometry/odometry.h"
+#include "synthetic/synthesizer.h"
+#include "testing/temp_dir.h"
+
+namespace pdlvo {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kFrames = 30;
+
+// campus_day with `effects` (scenario YAML lines) added.
+std::string RenderCampus(const testing::TempDir& dir, const std::string& name, const std::string& effects) {
+  std::ifstream in(PDLVO_DATA_DIR "/scenarios/campus_day.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string yaml = std::regex_replace(text.str(), std::regex("rig: \\.\\./rigs/"),
+                                              "rig: " PDLVO_DATA_DIR "/rigs/") + effects;
+  std::ofstream(dir.File(name + ".yaml")) << yaml;
+  synthetic::SynthesisOptions options;
+  options.frames = kFrames;
+  options.scale = 0.5;
+  synthetic::SynthesizeSequence(synthetic::ReadScenarioYaml(dir.File(name + ".yaml")), dir.File(name), options);
+  return dir.File(name);
+}
+
+struct FaultyRun {
+  std::vector<FrameResult> results;
+  std::vector<std::vector<std::string>> faults;  // of each frame
+  double ate_m = 0.0;
+};
+
+FaultyRun RunOdometry(const SequenceReader& reader) {
+  Odometry odometry(reader.rig(), OdometryOptions());
+  FaultyRun run;
+  Trajectory estimate;
+  for (int i = 0; i < reader.num_frames(); ++i) {
+    const Frame frame = reader.ReadFrameTolerant(i);
+    run.results.push_back(odometry.Process(frame));
+    run.faults.push_back(frame.faults);
+    estimate.push_back({run.results.back().timestamp, run.results.back().T_w_b});
+  }
+  const Trajectory& gt = *reader.ground_truth();
+  const auto pairs = SelectPairs(gt, estimate, AssociateByTime(gt, estimate));
+  run.ate_m = ComputeApe(pairs.ref, pairs.est, Alignment::kSE3).stats.rmse;
+  return run;
+}
+
+TEST(OdometryFaults, MissingImagesAndScansCostOnlyThemselves) {
+  testing::TempDir dir;
+  const std::string seq = RenderCampus(dir, "campus", "");
+  fs::remove(seq + "/cam2/000005.png");
+  {  // a truncated PNG
+    const std::string png = seq + "/cam3/000009.png";
+    fs::resize_file(png, fs::file_size(png) / 2);
+  }
+  // No scan for six frames (1.8 m of driving): keyframes are due among them.
+  for (int i = 14; i < 20; ++i) fs::remove(seq + "/lidar/0000" + std::to_string(i) + ".pcd");
+  const SequenceReader reader(seq);
+  const FaultyRun run = RunOdometry(reader);
+  ASSERT_EQ(run.results.size(), static_cast<std::size_t>(kFrames));
+  EXPECT_EQ(run.faults[5].size(), 1u);
+  EXPECT_EQ(run.faults[9].size(), 1u);
+  int deferred = 0;
+  for (int i = 0; i < kFrames; ++i) {
+    EXPECT_TRUE(run.results[i].tracked) << "frame " << i;
+    if (i >= 14 && i < 20) {
+      EXPECT_EQ(run.faults[i].size(), 1u) << i;
+      EXPECT_FALSE(run.results[i].keyframe) << "frame " << i << " has no depth";
+      deferred += run.results[i].keyframe_points == 0 && run.results[i].track_ms > 0;
+    }
+  }
+  // Keyframes were due without depth (0 points found) and were put off.
+  EXPECT_GE(deferred, 1);
+  std::printf("campus_day, 30 frames, 2 lost images and 6 lost scans: ATE %.4f m\n", run.ate_m);
+  // Measured 0.8 cm on the whole recording; the faults may cost a little.
+  EXPECT_LT(run.ate_m, 0.03);
+}
+
+TEST(OdometryFaults, RecoversAfterABlackoutOfAllCameras) {
+  testing::TempDir dir;
+  std::string effects = "effects:\n";
+  for (int c = 0; c < 5; ++c)
+    effects += "  - {type: blackout, camera: " + std::to_string(c) + ", first_frame: 12, last_frame: 14}\n";
+  const SequenceReader reader(RenderCampus(dir, "blackout", effects));
+  const FaultyRun run = RunOdometry(reader);
+  ASSERT_EQ(run.results.size(), static_cast<std::size_t>(kFrames));
+  for (int i = 0; i < kFrames; ++i) {
+    const bool dark = i >= 12 && i <= 14;
+    EXPECT_EQ(run.results[i].tracked, !dark) << "frame " << i;
+    EXPECT_EQ(run.results[i].dark_cameras.size(), dark ? 5u : 0u) << "frame " << i;
+    if (dark) {
+      EXPECT_FALSE(run.results[i].keyframe) << "a dark frame has no points to track";
+    }
+  }
+  std::printf("campus_day, 30 frames, all cameras dark for frames 12-14: ATE %.4f m\n", run.ate_m);
+  // The dark frames carry the constant-velocity prediction; after them the
+  // frames track the last keyframe before the blackout again.
+  EXPECT_LT(run.ate_m, 0.05);
+}
+
+}  // namespace
+}  // namespace pdlvo
