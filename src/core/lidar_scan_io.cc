@@ -130,7 +130,7 @@ void AddPoint(const float* v, bool with_time, std::size_t i, const std::string& 
 
 }  // namespace
 
-LidarScan ReadPcdScan(const std::string& path) {
+LidarScan ReadPcdScan(const std::string& path, PcdIntensity intensity) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw FileError(path, std::filesystem::exists(path) ? "cannot open scan file" : "scan file does not exist");
@@ -139,8 +139,11 @@ LidarScan ReadPcdScan(const std::string& path) {
   int offsets[5];
   const char* names[5] = {"x", "y", "z", "intensity", "t"};
   for (int f = 0; f < 5; ++f) offsets[f] = FieldOffset(h, names[f], path);
-  if (offsets[0] < 0 || offsets[1] < 0 || offsets[2] < 0 || offsets[3] < 0)
-    throw FileError(path, "PCD needs fields x y z intensity");
+  if (offsets[0] < 0 || offsets[1] < 0 || offsets[2] < 0)
+    throw FileError(path, intensity == PcdIntensity::kRequired ? "PCD needs fields x y z intensity"
+                                                               : "PCD needs fields x y z");
+  if (offsets[3] < 0 && intensity == PcdIntensity::kRequired) throw FileError(path, "PCD needs fields x y z intensity");
+  // A field that is absent (only intensity may be) reads as 0.
   const bool with_time = offsets[4] >= 0;
   const int num = with_time ? 5 : 4;
   const std::size_t n = static_cast<std::size_t>(h.points);
@@ -163,7 +166,10 @@ LidarScan ReadPcdScan(const std::string& path) {
     if (!in) throw FileError(path, "cannot read PCD data");
     for (std::size_t i = 0; i < n; ++i) {
       float v[5];
-      for (int f = 0; f < num; ++f) std::memcpy(&v[f], data.data() + i * step + offsets[f], 4);
+      for (int f = 0; f < num; ++f) {
+        v[f] = 0.0f;
+        if (offsets[f] >= 0) std::memcpy(&v[f], data.data() + i * step + offsets[f], 4);
+      }
       AddPoint(v, with_time, i, path, &scan);
     }
   } else if (h.data == "ascii") {
@@ -180,6 +186,8 @@ LidarScan ReadPcdScan(const std::string& path) {
       if (t.empty()) continue;
       float v[5];
       for (int k = 0; k < num; ++k) {
+        v[k] = 0.0f;
+        if (column[k] < 0) continue;
         if (column[k] >= static_cast<int>(t.size()))
           throw FileError(path, "PCD point " + std::to_string(i) + " has too few values");
         try {
@@ -201,15 +209,19 @@ LidarScan ReadPcdScan(const std::string& path) {
       status = -1;
     }
     if (status < 0) throw FileError(path, "cannot decompress PCD data");
-    if (static_cast<std::size_t>(cloud.width) * cloud.height != n || cloud.point_step < 4u * num ||
+    if (static_cast<std::size_t>(cloud.width) * cloud.height != n || cloud.point_step < 4u * (offsets[3] >= 0 ? num : num - 1) ||
         cloud.data.size() < n * cloud.point_step)
       throw FileError(path, "compressed PCD data does not match its header");
     for (int f = 0; f < num; ++f) {
-      if (offsets[f] + 4 > static_cast<int>(cloud.point_step)) throw FileError(path, "bad PCD field layout");
+      if (offsets[f] >= 0 && offsets[f] + 4 > static_cast<int>(cloud.point_step))
+        throw FileError(path, "bad PCD field layout");
     }
     for (std::size_t i = 0; i < n; ++i) {
       float v[5];
-      for (int f = 0; f < num; ++f) std::memcpy(&v[f], cloud.data.data() + i * cloud.point_step + offsets[f], 4);
+      for (int f = 0; f < num; ++f) {
+        v[f] = 0.0f;
+        if (offsets[f] >= 0) std::memcpy(&v[f], cloud.data.data() + i * cloud.point_step + offsets[f], 4);
+      }
       AddPoint(v, with_time, i, path, &scan);
     }
   } else {

@@ -7,11 +7,15 @@
 
 namespace pdlvo {
 
+// Whether a PCD must have the field intensity (kOptional: intensity 0 without it,
+// for clouds saved as pcl::PointXYZ, e.g. the Ford scans the paper's code reads).
+enum class PcdIntensity { kRequired, kOptional };
+
 // Raises InputError naming the file on a missing, truncated or malformed file,
 // on missing or non-float32 x/y/z/intensity fields, on impossible sizes in the
 // header, and on non-finite intensity or time. Points with non-finite
 // coordinates (missing returns of organised clouds) are dropped.
-LidarScan ReadPcdScan(const std::string& path);
+LidarScan ReadPcdScan(const std::string& path, PcdIntensity intensity = PcdIntensity::kRequired);
 
 // Binary PCD; the field t is written when the scan has times.
 void WritePcdScan(const LidarScan& scan, const std::string& path);
