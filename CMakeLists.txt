@@ -34,6 +34,20 @@ find_package(glog REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
+# Optional: libmatio reads the Ford Campus dataset's own scans (SCANS/Scan%04d.mat).
+# Without it the Ford reader reads pcd/ scans only and says so for a SCANS/ folder.
+option(PDLVO_WITH_MATIO "Read MATLAB .mat scans (Ford Campus) when libmatio is found" ON)
+if(PDLVO_WITH_MATIO)
+  find_package(PkgConfig QUIET)
+  if(PkgConfig_FOUND)
+    pkg_check_modules(MATIO QUIET IMPORTED_TARGET matio)
+  endif()
+endif()
+if(MATIO_FOUND)
+  message(STATUS "matio ${MATIO_VERSION} found: Ford SCANS/*.mat scans are readable")
+else()
+  message(STATUS "matio not found (or PDLVO_WITH_MATIO=OFF): Ford scans are read from pcd/ only")
+endif()
 
 # Where tests and benchmarks find the read-only shared data and the project's data.
 set(PDLVO_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Read-only shared data")

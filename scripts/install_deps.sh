@@ -10,6 +10,7 @@ packages=(
   libgoogle-glog-dev libgflags-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev
+  libmatio-dev
 )
 
 sudo_cmd=()
