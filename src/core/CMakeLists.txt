@@ -19,6 +19,9 @@ add_library(pdlvo_core
   nclt_calibration.cc
   nclt_ground_truth.cc
   nclt_reader.cc
+  ford_calibration.cc
+  ford_scan_mat.cc
+  ford_reader.cc
   trajectory_io.cc
   trajectory_association.cc
   umeyama.cc
@@ -32,3 +35,8 @@ target_link_libraries(pdlvo_core
 target_include_directories(pdlvo_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_include_directories(pdlvo_core SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
 target_compile_definitions(pdlvo_core PUBLIC ${PCL_DEFINITIONS})
+if(MATIO_FOUND)
+  target_link_libraries(pdlvo_core PRIVATE PkgConfig::MATIO)
+  # Only the .mat reader needs it; FordMatSupported() tells everyone else.
+  set_source_files_properties(ford_scan_mat.cc PROPERTIES COMPILE_DEFINITIONS PDLVO_HAVE_MATIO)
+endif()

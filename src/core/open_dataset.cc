@@ -21,6 +21,7 @@ const std::vector<Layout>& Layouts() {
       {DatasetFormat::kPdlvo, "pdlvo", {"rig.yaml", "frames.csv"}},
       {DatasetFormat::kKitti, "kitti", {"velodyne_points/data"}},
       {DatasetFormat::kNclt, "nclt", {"lb3", "velodyne_sync"}},
+      {DatasetFormat::kFord, "ford", {"IMAGES", "Timestamp.log"}},
   };
   return layouts;
 }
@@ -69,6 +70,8 @@ std::unique_ptr<Dataset> OpenDataset(const std::string& dir, DatasetFormat forma
       return std::make_unique<KittiRawReader>(dir, options.kitti);
     case DatasetFormat::kNclt:
       return std::make_unique<NcltReader>(dir, options.nclt);
+    case DatasetFormat::kFord:
+      return std::make_unique<FordReader>(dir, options.ford);
     case DatasetFormat::kAuto:
       break;
   }

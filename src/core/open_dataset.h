@@ -5,14 +5,15 @@
 #include <string>
 
 #include "core/dataset.h"
+#include "core/ford_reader.h"
 #include "core/kitti_raw_reader.h"
 #include "core/nclt_reader.h"
 
 namespace pdlvo {
 
-enum class DatasetFormat { kAuto, kPdlvo, kKitti, kNclt };
+enum class DatasetFormat { kAuto, kPdlvo, kKitti, kNclt, kFord };
 
-// "auto", "pdlvo", "kitti", "nclt"; anything else raises InputError listing the names.
+// "auto", "pdlvo", "kitti", "nclt", "ford"; anything else raises InputError listing the names.
 DatasetFormat ParseDatasetFormat(const std::string& name);
 std::string DatasetFormatName(DatasetFormat format);
 
@@ -24,6 +25,7 @@ DatasetFormat DetectDatasetFormat(const std::string& dir);
 struct DatasetOptions {
   KittiOptions kitti;
   NcltOptions nclt;
+  FordOptions ford;
 };
 
 // Opens `dir` with the reader of `format` (kAuto: DetectDatasetFormat).

@@ -40,11 +40,11 @@ void WritePdlvoSequence(const std::string& dir) {
 }
 
 TEST(OpenDataset, FormatNamesRoundTripAndUnknownNamesListTheValidOnes) {
-  for (const std::string name : {"auto", "pdlvo", "kitti", "nclt"})
+  for (const std::string name : {"auto", "pdlvo", "kitti", "nclt", "ford"})
     EXPECT_EQ(DatasetFormatName(ParseDatasetFormat(name)), name);
   const std::string error = ErrorOf([] { ParseDatasetFormat("kitty"); });
   EXPECT_NE(error.find("unknown dataset format 'kitty'"), std::string::npos) << error;
-  EXPECT_NE(error.find("auto|pdlvo|kitti|nclt"), std::string::npos) << error;
+  EXPECT_NE(error.find("auto|pdlvo|kitti|nclt|ford"), std::string::npos) << error;
 }
 
 TEST(OpenDataset, AutoDetectsAPdlvoSequenceAndReadsItLikeSequenceReader) {
@@ -69,6 +69,7 @@ TEST(OpenDataset, UnknownLayoutNamesTheFolderAndWhatWasLookedFor) {
   const std::string error = ErrorOf([&] { OpenDataset(tmp.File("empty"), DatasetFormat::kAuto, {}); });
   EXPECT_EQ(error.find(tmp.File("empty") + ": no known dataset layout"), 0u) << error;
   EXPECT_NE(error.find("rig.yaml + frames.csv (pdlvo)"), std::string::npos) << error;
+  EXPECT_NE(error.find("IMAGES + Timestamp.log (ford)"), std::string::npos) << error;
   EXPECT_NE(ErrorOf([&] { OpenDataset(tmp.File("nope"), DatasetFormat::kAuto, {}); }).find("does not exist"),
             std::string::npos);
   // An explicit format goes to its reader, which names the missing file.
