@@ -4,6 +4,8 @@ target_link_libraries(pdlvo_tool_common PUBLIC pdlvo_core gflags)
 # Only for the tools that open sequences: it defines --format and the readers' flags.
 add_library(pdlvo_dataset_flags STATIC dataset_flags.cc)
 target_link_libraries(pdlvo_dataset_flags PUBLIC pdlvo_tool_common)
+# The Ford reader's last place to look for x_lb3_c<n>.csv: data/calibration/ford.
+target_compile_definitions(pdlvo_dataset_flags PRIVATE PDLVO_DATA_DIR="${PDLVO_DATA_DIR}")
 
 add_executable(pdlvo_eval pdlvo_eval.cc)
 target_link_libraries(pdlvo_eval PRIVATE pdlvo_tool_common)

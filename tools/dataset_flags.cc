@@ -4,17 +4,19 @@
 
 #include <cstdio>
 
+#include "core/errors.h"
 #include "core/open_dataset.h"
 #include "tool_common.h"
 
 DEFINE_string(format, "auto",
               "Dataset format: auto (recognised by its layout), pdlvo, kitti (a KITTI raw drive\n"
-              "folder) or nclt (an NCLT session folder).");
+              "folder), nclt (an NCLT session folder) or ford (a Ford Campus sequence folder).");
 DEFINE_string(calib_dir, "",
               "Calibration folder. kitti: calib_cam_to_cam.txt, calib_velo_to_cam.txt (and\n"
               "calib_imu_to_velo.txt for oxts/), default the drive folder, else its parent; nclt:\n"
               "U2D_Cam<k>_*.txt, K_cam<k>.csv, x_lb3_c<k>.csv, default <session>/cam_params, else\n"
-              "<session>/../cam_params.");
+              "<session>/../cam_params; ford: x_lb3_c<n>.csv (and ford_intrinsics.txt), default the\n"
+              "sequence folder, else its parent, else the project's data/calibration/ford.");
 DEFINE_string(kitti_cameras, "all",
               "kitti: the cameras to use, e.g. 2 or 0,1 (KITTI numbers 0..3); all = every\n"
               "image_0k/data folder present.");
@@ -26,6 +28,33 @@ DEFINE_int64(start_utime, 0, "nclt: the first scan utime (microseconds) to use; 
 DEFINE_int64(end_utime, 0, "nclt: the last scan utime to use; 0 = to the end.");
 DEFINE_string(nclt_groundtruth, "",
               "nclt: ground-truth file; default <session>/groundtruth_<session>.csv when present.");
+
+DEFINE_string(ford_cameras, "0,1,2,3,4",
+              "ford: the Ladybug3 cameras IMAGES/Cam<k> to use (0..5; 5 looks up), in rig order.");
+DEFINE_string(ford_calibration, "",
+              "ford: the x_lb3_c<n>.csv number of each camera; empty = k + 1 (Ford's PARAM(k+1) is\n"
+              "Cam<k>). The paper's code pairs Cam<n> with x_lb3_c<n>: --ford_cameras=1,2,3,4,5\n"
+              "--ford_calibration=1,2,3,4,5.");
+DEFINE_string(ford_intrinsics, "",
+              "ford: intrinsics file, one line 'k width height fx fy cx cy' per camera (Ford's\n"
+              "PARAM(k+1).K is for 1616x1232); default ford_intrinsics.txt in the calibration folder.");
+DEFINE_string(ford_undistortion_dir, "",
+              "ford: folder with U2D_Cam<k>_<W>X<H>.txt undistortion maps (NCLT's format, as the\n"
+              "paper's code uses); empty = the images are used as recorded.");
+DEFINE_bool(ford_double_rows, true,
+            "ford: the PPMs have half the rows of the intrinsics (1616x616): double them (as the\n"
+            "paper's code does) or, when false, keep them and halve the pinhole's rows.");
+DEFINE_string(ford_scans, "auto",
+              "ford: auto (SCANS/Scan%04d.mat when this build reads .mat, else pcd/%04d.pcd), pcd or mat.");
+DEFINE_int32(ford_time_column, 3, "ford: the Timestamp.log column (2..4) that holds the time, microseconds.");
+DEFINE_double(ford_time_offset, -0.085,
+              "ford: seconds added to Timestamp.log's times (Ford's scripts take the camera time as\n"
+              "the logged time minus 85 ms).");
+DEFINE_string(ford_x_vehicle_lidar, "2.4,-0.01,-2.3,3.141592653589793,0,1.5707963267948966",
+              "ford: the LiDAR's pose on the vehicle, x,y,z,roll,pitch,yaw (m, rad, SSC), for the\n"
+              "ground truth of SCANS/*.mat (Ford's X_bl).");
+DEFINE_int32(ford_first_scan, -1, "ford: the first scan number to use; -1 = from the start.");
+DEFINE_int32(ford_last_scan, -1, "ford: the last scan number to use; -1 = to the end.");
 
 namespace pdlvo::tools {
 
@@ -42,6 +71,22 @@ std::unique_ptr<Dataset> OpenDatasetFromFlags(const std::string& dir) {
   options.nclt.start_utime = FLAGS_start_utime;
   options.nclt.end_utime = FLAGS_end_utime;
   options.nclt.ground_truth_file = FLAGS_nclt_groundtruth;
+  options.ford.calib_dir = FLAGS_calib_dir;
+  options.ford.default_calib_dir = PDLVO_DATA_DIR "/calibration/ford";
+  options.ford.cameras = ParseIntList(FLAGS_ford_cameras, "ford_cameras");
+  if (!FLAGS_ford_calibration.empty())
+    options.ford.calibration = ParseIntList(FLAGS_ford_calibration, "ford_calibration");
+  options.ford.intrinsics_file = FLAGS_ford_intrinsics;
+  options.ford.undistortion_dir = FLAGS_ford_undistortion_dir;
+  options.ford.double_rows = FLAGS_ford_double_rows;
+  options.ford.scans = FLAGS_ford_scans;
+  options.ford.timestamp_column = FLAGS_ford_time_column;
+  options.ford.camera_time_offset = FLAGS_ford_time_offset;
+  const std::vector<double> x_bl = ParseDoubleList(FLAGS_ford_x_vehicle_lidar, "ford_x_vehicle_lidar");
+  if (x_bl.size() != 6) throw InputError("--ford_x_vehicle_lidar needs 6 numbers x,y,z,roll,pitch,yaw");
+  for (int i = 0; i < 6; ++i) options.ford.x_vehicle_lidar[i] = x_bl[i];
+  options.ford.first_scan = FLAGS_ford_first_scan;
+  options.ford.last_scan = FLAGS_ford_last_scan;
   return OpenDataset(dir, ParseDatasetFormat(FLAGS_format), options);
 }
 

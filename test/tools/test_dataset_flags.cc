@@ -64,7 +64,7 @@ TEST(DatasetFlags, RealKittiDriveOpensByItsLayout) {
 TEST(DatasetFlags, BadFormatsFoldersAndCamerasAreOneErrorLine) {
   TempDir dir;
   ExpectOneErrorLine(RunAssociate(dir, "--sequence=" + kKitti + " --format=kitty"),
-                     "unknown dataset format 'kitty' (expected auto|pdlvo|kitti|nclt)");
+                     "unknown dataset format 'kitty' (expected auto|pdlvo|kitti|nclt|ford)");
   dir.Write("empty/x.txt", "");
   ExpectOneErrorLine(RunAssociate(dir, "--sequence=" + dir.File("empty")),
                      dir.File("empty") + ": no known dataset layout");
@@ -72,6 +72,10 @@ TEST(DatasetFlags, BadFormatsFoldersAndCamerasAreOneErrorLine) {
                      "image_01/data: camera folder does not exist");
   ExpectOneErrorLine(RunAssociate(dir, "--sequence=" + kKitti + " --format=nclt"),
                      "lb3/Cam1: camera folder does not exist");
+  ExpectOneErrorLine(RunAssociate(dir, "--sequence=" + kKitti + " --format=ford"),
+                     "IMAGES/Cam0: camera folder does not exist");
+  ExpectOneErrorLine(RunAssociate(dir, "--sequence=" + kKitti + " --format=ford --ford_x_vehicle_lidar=1,2,3"),
+                     "--ford_x_vehicle_lidar needs 6 numbers");
   ExpectOneErrorLine(RunAssociate(dir, "--sequence=" + kKitti + " --frame=78"), "frame 78 out of range (78 frames)");
 }
 
@@ -80,7 +84,8 @@ TEST(DatasetFlags, HelpListsTheToolsAndTheDatasetFlags) {
   const RunResult run = RunAssociate(dir, "--help");
   EXPECT_EQ(run.exit_code, 0);
   for (const std::string flag :
-       {"-frame", "-format", "-calib_dir", "-kitti_cameras", "-nclt_downscale", "-start_utime"})
+       {"-frame", "-format", "-calib_dir", "-kitti_cameras", "-nclt_downscale", "-start_utime", "-ford_cameras",
+        "-ford_intrinsics", "-ford_double_rows"})
     EXPECT_NE(run.out.find(flag + " ("), std::string::npos) << flag << "\n" << run.out;
   EXPECT_EQ(run.out.find("-logtostderr"), std::string::npos);
 }
