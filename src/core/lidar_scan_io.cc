@@ -160,7 +160,7 @@ std::vector<char> DecompressPcdFields(const std::string& bytes, const PcdHeader&
 
 }  // namespace
 
-LidarScan ReadPcdScan(const std::string& path) {
+LidarScan ReadPcdScan(const std::string& path, PcdIntensity intensity) {
   std::ifstream file(path, std::ios::binary);
   if (!file) {
     throw FileError(path, std::filesystem::exists(path) ? "cannot open scan file" : "scan file does not exist");
@@ -168,17 +168,19 @@ LidarScan ReadPcdScan(const std::string& path) {
   std::ostringstream bytes;
   bytes << file.rdbuf();
   if (file.bad()) throw FileError(path, "cannot read scan file");
-  return ParsePcdScan(bytes.str(), path);
+  return ParsePcdScan(bytes.str(), path, intensity);
 }
 
-LidarScan ParsePcdScan(const std::string& bytes, const std::string& path) {
+LidarScan ParsePcdScan(const std::string& bytes, const std::string& path, PcdIntensity intensity) {
   std::istringstream in(bytes);
   const PcdHeader h = ReadHeader(in, path);
   int offsets[5];
   const char* names[5] = {"x", "y", "z", "intensity", "t"};
   for (int f = 0; f < 5; ++f) offsets[f] = FieldOffset(h, names[f], path);
-  if (offsets[0] < 0 || offsets[1] < 0 || offsets[2] < 0 || offsets[3] < 0)
-    throw FileError(path, "PCD needs fields x y z intensity");
+  const bool required = intensity == PcdIntensity::kRequired;
+  if (offsets[0] < 0 || offsets[1] < 0 || offsets[2] < 0 || (required && offsets[3] < 0))
+    throw FileError(path, required ? "PCD needs fields x y z intensity" : "PCD needs fields x y z");
+  // Only intensity may be absent (kOptional): it reads as 0.
   const bool with_time = offsets[4] >= 0;
   const int num = with_time ? 5 : 4;
   const std::size_t n = static_cast<std::size_t>(h.points);
@@ -198,7 +200,10 @@ LidarScan ParsePcdScan(const std::string& bytes, const std::string& path) {
     const char* data = bytes.data() + h.data_offset;
     for (std::size_t i = 0; i < n; ++i) {
       float v[5];
-      for (int f = 0; f < num; ++f) std::memcpy(&v[f], data + i * step + offsets[f], 4);
+      for (int f = 0; f < num; ++f) {
+        v[f] = 0.0f;
+        if (offsets[f] >= 0) std::memcpy(&v[f], data + i * step + offsets[f], 4);
+      }
       AddPoint(v, with_time, i, path, &scan);
     }
   } else if (h.data == "ascii") {
@@ -215,6 +220,8 @@ LidarScan ParsePcdScan(const std::string& bytes, const std::string& path) {
       if (t.empty()) continue;
       float v[5];
       for (int k = 0; k < num; ++k) {
+        v[k] = 0.0f;
+        if (column[k] < 0) continue;
         if (column[k] >= static_cast<int>(t.size()))
           throw FileError(path, "PCD point " + std::to_string(i) + " has too few values");
         try {
@@ -232,7 +239,10 @@ LidarScan ParsePcdScan(const std::string& bytes, const std::string& path) {
     for (std::size_t i = 0; i < n; ++i) {
       float v[5];
       // The fields one after another, each holding every point's value.
-      for (int f = 0; f < num; ++f) std::memcpy(&v[f], fields.data() + n * offsets[f] + i * 4, 4);
+      for (int f = 0; f < num; ++f) {
+        v[f] = 0.0f;
+        if (offsets[f] >= 0) std::memcpy(&v[f], fields.data() + n * offsets[f] + i * 4, 4);
+      }
       AddPoint(v, with_time, i, path, &scan);
     }
   } else {
