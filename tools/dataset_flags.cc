@@ -3,6 +3,7 @@
 #include <gflags/gflags.h>
 
 #include <cstdio>
+#include <vector>
 
 #include "core/errors.h"
 #include "core/open_dataset.h"
@@ -60,6 +61,15 @@ DEFINE_int32(ford_last_scan, -1, "ford: the last scan number to use; -1 = to the
 namespace pdlvo::tools {
 
 const char* DatasetFlagsSource() { return __FILE__; }
+
+std::string GivenDatasetFlags() {
+  std::vector<gflags::CommandLineFlagInfo> flags;
+  gflags::GetAllFlags(&flags);
+  std::string given;
+  for (const gflags::CommandLineFlagInfo& flag : flags)
+    if (flag.filename == DatasetFlagsSource() && !flag.is_default) given += " --" + flag.name + "=" + flag.current_value;
+  return given;
+}
 
 std::unique_ptr<Dataset> OpenDatasetFromFlags(const std::string& dir) {
   DatasetOptions options;

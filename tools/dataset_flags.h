@@ -11,6 +11,10 @@ namespace pdlvo::tools {
 // The source file defining the flags, for ParseFlags' --help listing.
 const char* DatasetFlagsSource();
 
+// The reader flags given on the command line, as " --format=kitti --calib_dir=..."
+// (empty when none was), to repeat a run's reading of its dataset.
+std::string GivenDatasetFlags();
+
 // Opens `dir` as the flags say.
 std::unique_ptr<Dataset> OpenDatasetFromFlags(const std::string& dir);
 

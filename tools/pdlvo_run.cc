@@ -182,7 +182,7 @@ int main(int argc, char** argv) {
     const fs::path out(FLAGS_out);
     pdlvo::WriteOdometryConfig(options, (out / "config_effective.yaml").string(),
                                "Every option of a pdlvo_run; the same run again:\npdlvo_run --config=<this file> "
-                               "--sequence=" + sequence + " --start_frame=" + std::to_string(FLAGS_start_frame) +
+                               "--sequence=" + sequence + pdlvo::tools::GivenDatasetFlags() + " --start_frame=" + std::to_string(FLAGS_start_frame) +
                                    " --max_frames=" + std::to_string(end - FLAGS_start_frame));
     pdlvo::Odometry odometry(reader.rig(), options);
     pdlvo::TumTrajectoryWriter trajectory_writer((out / "trajectory.tum").string());

@@ -123,6 +123,10 @@ TEST(PdlvoRun, EffectiveConfigReproducesTheRun) {
   ASSERT_EQ(RunTool(dir, frames + " --config=" + dir.File("first/config_effective.yaml")).exit_code, 0);
   EXPECT_EQ(ReadText(dir.File("o/trajectory.tum")), first);
   EXPECT_EQ(ReadText(dir.File("o/config_effective.yaml")), ReadText(dir.File("first/config_effective.yaml")));
+  // The command in its header repeats the reader flags given.
+  ASSERT_EQ(RunTool(dir, frames + " --format=pdlvo --config=" + dir.File("first/config_effective.yaml")).exit_code, 0);
+  EXPECT_NE(ReadText(dir.File("o/config_effective.yaml")).find("--sequence=" + Sequence() + " --format=pdlvo --start_frame=0"),
+            std::string::npos);
   const OdometryOptions used = ReadOdometryConfig(dir.File("o/config_effective.yaml"));
   EXPECT_FALSE(used.tracking.cross_view);
   EXPECT_EQ(used.tracking.loss, "cauchy");
