@@ -5,9 +5,12 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <regex>
 #include <sstream>
 
+#include "core/image.h"
+#include "core/lidar_scan_io.h"
 #include "core/sequence.h"
 #include "core/trajectory_association.h"
 #include "core/trajectory_metrics.h"
@@ -69,6 +72,15 @@ TEST(OdometryFaults, MissingImagesAndScansCostOnlyThemselves) {
   }
   // No scan for six frames (1.8 m of driving): keyframes are due among them.
   for (int i = 14; i < 20; ++i) fs::remove(seq + "/lidar/0000" + std::to_string(i) + ".pcd");
+  // A camera saturated white, and a scan of nothing but missing returns.
+  const ImageF white = ReadGrayImage(seq + "/cam1/000022.png");
+  WriteGrayPng(ImageF(white.rows, white.cols, 255.0f), seq + "/cam1/000022.png");
+  {
+    LidarScan nan_scan;
+    nan_scan.points.resize(500);
+    for (auto& p : nan_scan.points) p.x = p.y = p.z = std::numeric_limits<float>::quiet_NaN();
+    WritePcdScan(nan_scan, seq + "/lidar/000024.pcd");
+  }
   const SequenceReader reader(seq);
   const FaultyRun run = RunOdometry(reader);
   ASSERT_EQ(run.results.size(), static_cast<std::size_t>(kFrames));
@@ -77,6 +89,9 @@ TEST(OdometryFaults, MissingImagesAndScansCostOnlyThemselves) {
   int deferred = 0;
   for (int i = 0; i < kFrames; ++i) {
     EXPECT_TRUE(run.results[i].tracked) << "frame " << i;
+    if (i == 24) {
+      EXPECT_FALSE(run.results[i].keyframe) << "an all-NaN scan has no depth";
+    }
     if (i >= 14 && i < 20) {
       EXPECT_EQ(run.faults[i].size(), 1u) << i;
       EXPECT_FALSE(run.results[i].keyframe) << "frame " << i << " has no depth";
@@ -85,7 +100,9 @@ TEST(OdometryFaults, MissingImagesAndScansCostOnlyThemselves) {
   }
   // Keyframes were due without depth (0 points found) and were put off.
   EXPECT_GE(deferred, 1);
-  std::printf("campus_day, 30 frames, 2 lost images and 6 lost scans: ATE %.4f m\n", run.ate_m);
+  EXPECT_TRUE(run.faults[24].empty());  // a valid file, only empty once its NaNs are dropped
+  std::printf("campus_day, 30 frames, 2 lost images, 6 lost scans, a white image, an all-NaN scan: ATE %.4f m\n",
+              run.ate_m);
   // Measured 0.8 cm on the whole recording; the faults may cost a little.
   EXPECT_LT(run.ate_m, 0.03);
 }
