@@ -345,7 +345,7 @@ int WindowBA::KeyframeToMarginalize() const {
     if (OverlapWithNewest(i) < options_.marginalize_min_overlap) return keyframes_[i].id;
   constexpr double kEpsilonM = 0.01;  // keeps 1 / d finite for keyframes at one spot
   std::vector<Eigen::Vector3d> position;
-  for (const WindowKeyframe& k : keyframes_) position.push_back(PoseFromArray(k.T_w_b.data()).translation());
+  for (const WindowKeyframe& k : keyframes_) position.emplace_back(PoseFromArray(k.T_w_b.data()).translation());
   int best = 0;
   double best_score = -1.0;
   for (int i = 0; i < n - 2; ++i) {

@@ -133,7 +133,7 @@ void FordReader::ReadCalibration() {
     calib_dir_ = options_.calib_dir;
   } else {
     std::vector<fs::path> candidates = {fs::path(dir_), fs::path(dir_).lexically_normal().parent_path()};
-    if (!options_.default_calib_dir.empty()) candidates.push_back(options_.default_calib_dir);
+    if (!options_.default_calib_dir.empty()) candidates.emplace_back(options_.default_calib_dir);
     for (const fs::path& candidate : candidates)
       if (calib_dir_.empty() && !MatrixFile(candidate, first_matrix).empty()) calib_dir_ = candidate.string();
     if (calib_dir_.empty())
