@@ -91,7 +91,7 @@ TEST(Odometry, ToolWritesReadableOutputs) {
 
 TEST(Odometry, AKilledRunLeavesAValidTrajectory) {
   const Rendered& r = Campus();
-  for (const std::string signal : {"KILL", "INT"}) {
+  for (const std::string signal : {"KILL", "INT", "TERM"}) {
     testing::TempDir out;
     // The signal comes as soon as the first pose is written (at most after
     // 20 s), whatever the machine's load: a part of the 30 frames.
@@ -105,7 +105,7 @@ TEST(Odometry, AKilledRunLeavesAValidTrajectory) {
     const Trajectory written = ReadTumTrajectory(trajectory);  // throws if malformed
     EXPECT_GE(written.size(), 1u) << signal;
     EXPECT_LT(written.size(), 30u) << signal << ": the run was not interrupted";
-    if (signal == "INT") {
+    if (signal != "KILL") {
       // A clean stop still writes the summary outputs.
       EXPECT_TRUE(std::filesystem::exists(out.File("o/metrics.json")));
       EXPECT_TRUE(std::filesystem::exists(out.File("o/keyframes.tum")));
