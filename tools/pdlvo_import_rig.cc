@@ -10,6 +10,7 @@
 #include "core/errors.h"
 #include "core/kalibr_import.h"
 #include "core/ncamera_import.h"
+#include "core/number_text.h"
 #include "core/rig.h"
 #include "tool_common.h"
 
@@ -47,16 +48,9 @@ Eigen::Isometry3d TransformFlag(const std::string& value, const std::string& fla
   std::vector<double> numbers;
   std::string token;
   while (in >> token) {
-    std::size_t used = 0;
-    double v = 0.0;
-    try {
-      v = std::stod(token, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != token.size())
-      throw pdlvo::InputError(where + ": '" + token + "' is not a number (expected 16 numbers, or a file)");
-    numbers.push_back(v);
+    const std::optional<double> v = pdlvo::ParseFiniteNumber(token);
+    if (!v) throw pdlvo::InputError(where + ": '" + token + "' is not a finite number (expected 16 numbers, or a file)");
+    numbers.push_back(*v);
   }
   return pdlvo::RigidTransformFromRowMajor(numbers, where);
 }

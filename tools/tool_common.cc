@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/errors.h"
+#include "core/number_text.h"
 
 // gflags defines these in its own library.
 DECLARE_bool(help);
@@ -94,16 +95,9 @@ std::vector<int> ParseIntList(const std::string& text, const std::string& flag) 
 std::vector<double> ParseDoubleList(const std::string& text, const std::string& flag) {
   std::vector<double> out;
   for (const std::string& item : SplitCommas(text)) {
-    std::size_t used = 0;
-    double value = 0;
-    try {
-      value = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size() || !std::isfinite(value))
-      throw InputError("--" + flag + ": '" + item + "' is not a finite number");
-    out.push_back(value);
+    const std::optional<double> value = ParseFiniteNumber(item);
+    if (!value) throw InputError("--" + flag + ": '" + item + "' is not a finite number");
+    out.push_back(*value);
   }
   if (out.empty()) throw InputError("--" + flag + ": empty list");
   return out;

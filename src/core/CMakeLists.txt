@@ -13,6 +13,7 @@ add_library(pdlvo_core
   lidar_scan_io.cc
   sequence.cc
   dataset.cc
+  number_text.cc
   open_dataset.cc
   kitti_calibration.cc
   kitti_oxts.cc

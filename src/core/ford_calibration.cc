@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/errors.h"
+#include "core/number_text.h"
 
 namespace fs = std::filesystem;
 
@@ -30,16 +31,9 @@ std::vector<double> LineNumbers(std::string line, const std::string& path, int n
   std::istringstream items(line);
   std::vector<double> values;
   for (std::string token; items >> token;) {
-    std::size_t used = 0;
-    double value = 0.0;
-    try {
-      value = std::stod(token, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != token.size() || !std::isfinite(value))
-      throw FileError(path, "line " + std::to_string(number) + ": '" + token + "' is not a finite number");
-    values.push_back(value);
+    const std::optional<double> value = ParseFiniteNumber(token);
+    if (!value) throw FileError(path, "line " + std::to_string(number) + ": '" + token + "' is not a finite number");
+    values.push_back(*value);
   }
   return values;
 }

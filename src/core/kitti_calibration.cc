@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/errors.h"
+#include "core/number_text.h"
 
 namespace pdlvo {
 namespace {
@@ -71,16 +72,9 @@ std::vector<double> KittiCalibFile::Numbers(const std::string& key, std::size_t 
   std::istringstream in(it->second);
   std::vector<double> numbers;
   for (std::string token; in >> token;) {
-    std::size_t used = 0;
-    double value = 0.0;
-    try {
-      value = std::stod(token, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != token.size() || !std::isfinite(value))
-      throw FileError(path_, "'" + key + "': '" + token + "' is not a finite number");
-    numbers.push_back(value);
+    const std::optional<double> value = ParseFiniteNumber(token);
+    if (!value) throw FileError(path_, "'" + key + "': '" + token + "' is not a finite number");
+    numbers.push_back(*value);
   }
   if (numbers.size() != count)
     throw FileError(

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/errors.h"
+#include "core/number_text.h"
 #include "core/ssc_pose.h"
 
 namespace pdlvo {
@@ -27,15 +28,9 @@ OxtsPacket ReadOxtsPacket(const std::string& path) {
   if (!in) throw FileError(path, std::filesystem::exists(path) ? "cannot open OXTS file" : "OXTS file does not exist");
   std::vector<double> values;
   for (std::string token; in >> token;) {
-    std::size_t used = 0;
-    double value = 0.0;
-    try {
-      value = std::stod(token, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != token.size() || !std::isfinite(value)) throw FileError(path, "'" + token + "' is not a finite number");
-    values.push_back(value);
+    const std::optional<double> value = ParseFiniteNumber(token);
+    if (!value) throw FileError(path, "'" + token + "' is not a finite number");
+    values.push_back(*value);
   }
   if (values.size() != kOxtsValues)
     throw FileError(path, "expected " + std::to_string(kOxtsValues) + " numbers (an OXTS packet), found " +

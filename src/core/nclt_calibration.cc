@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/errors.h"
+#include "core/number_text.h"
 #include "core/image_pyramid.h"
 #include "core/ssc_pose.h"
 
@@ -38,16 +39,9 @@ std::vector<std::vector<double>> ReadNumberRows(const std::string& path, const s
     std::istringstream items(line);
     std::vector<double> row;
     for (std::string token; items >> token;) {
-      std::size_t used = 0;
-      double value = 0.0;
-      try {
-        value = std::stod(token, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != token.size() || !std::isfinite(value))
-        throw FileError(path, "line " + std::to_string(number) + ": '" + token + "' is not a finite number");
-      row.push_back(value);
+      const std::optional<double> value = ParseFiniteNumber(token);
+      if (!value) throw FileError(path, "line " + std::to_string(number) + ": '" + token + "' is not a finite number");
+      row.push_back(*value);
     }
     if (!row.empty()) rows.push_back(row);
   }
