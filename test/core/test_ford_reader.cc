@@ -17,6 +17,7 @@
 #include "core/ford_scan_mat.h"
 #include "core/lidar_scan_io.h"
 #include "core/open_dataset.h"
+#include "testing/input_error.h"
 #include "testing/temp_dir.h"
 
 namespace pdlvo {
@@ -25,14 +26,7 @@ namespace {
 namespace fs = std::filesystem;
 using testing::TempDir;
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
-}
+using testing::ErrorOf;
 
 // Ford's published x_lb3_c1 and x_lb3_c2 (../shared/data/calibration), as text and as numbers.
 const char kMatrix1[] =

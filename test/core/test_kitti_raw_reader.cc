@@ -19,6 +19,7 @@
 #include "core/kitti_oxts.h"
 #include "core/kitti_raw_reader.h"
 #include "core/open_dataset.h"
+#include "testing/input_error.h"
 #include "testing/temp_dir.h"
 
 namespace pdlvo {
@@ -28,14 +29,7 @@ namespace fs = std::filesystem;
 
 const std::string kRealDrive = PDLVO_SHARED_DIR "/data/kitti_2011_09_26_sfnd";
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
-}
+using testing::ErrorOf;
 
 // float32 little-endian, byte by byte (independent of the host's order).
 std::string LittleEndian(float value) {

@@ -22,6 +22,7 @@
 #include "core/ssc_pose.h"
 #include "synthetic/scenario.h"
 #include "synthetic/synthesizer.h"
+#include "testing/input_error.h"
 #include "testing/temp_dir.h"
 
 namespace pdlvo {
@@ -31,14 +32,7 @@ namespace fs = std::filesystem;
 
 constexpr std::int64_t kUtimeBase = 1326031200000000;  // synthetic/nclt_writer.h
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
-}
+using testing::ErrorOf;
 
 std::string Record(int x, int y, int z, int intensity, int laser) {
   const int values[3] = {x, y, z};

@@ -5,19 +5,13 @@
 #include "core/errors.h"
 #include "core/open_dataset.h"
 #include "core/sequence.h"
+#include "testing/input_error.h"
 #include "testing/temp_dir.h"
 
 namespace pdlvo {
 namespace {
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
-}
+using testing::ErrorOf;
 
 Rig OneCameraRig() {
   Rig rig;

@@ -8,6 +8,7 @@
 
 #include "core/errors.h"
 #include "core/lidar_scan_io.h"
+#include "testing/input_error.h"
 #include "testing/temp_dir.h"
 
 namespace pdlvo {
@@ -65,14 +66,7 @@ std::string WriteSequence(const testing::TempDir& dir, std::mt19937& rng) {
   return seq;
 }
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
-}
+using testing::ErrorOf;
 
 TEST(Sequence, WriteReadRoundTrip) {
   testing::TempDir dir;
