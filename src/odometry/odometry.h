@@ -67,7 +67,7 @@ struct FrameResult {
   Eigen::Isometry3d T_w_b = Eigen::Isometry3d::Identity();
   bool tracked = false;   // false: the pose is the motion prediction
   bool keyframe = false;
-  int keyframe_points = 0;  // points with depth a keyframe attempt found (0: none tried)
+  int keyframe_points = -1;  // points with depth a keyframe attempt found (-1: none tried)
   std::vector<int> dark_cameras;  // left out: mean intensity below min_image_mean
   TrackingResult tracking;
   double track_ms = 0.0, frontend_ms = 0.0, ba_ms = 0.0;

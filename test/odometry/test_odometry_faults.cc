@@ -95,7 +95,7 @@ TEST(OdometryFaults, MissingImagesAndScansCostOnlyThemselves) {
     if (i >= 14 && i < 20) {
       EXPECT_EQ(run.faults[i].size(), 1u) << i;
       EXPECT_FALSE(run.results[i].keyframe) << "frame " << i << " has no depth";
-      deferred += run.results[i].keyframe_points == 0 && run.results[i].track_ms > 0;
+      deferred += run.results[i].keyframe_points == 0;  // tried, found no depth
     }
   }
   // Keyframes were due without depth (0 points found) and were put off.
