@@ -26,6 +26,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <type_traits>
 #include <opencv2/core.hpp>
 
 #include "core/image_sampler.h"
@@ -37,12 +38,17 @@ namespace pdlvo {
 constexpr double kMaxIntensity = 255.0;
 constexpr double kMinDepth = 1e-3;  // metres
 
+// A residual pattern: N offsets in whole pixels of the level in use, so that
+// all its samples share one pair of bilinear weights.
+template <int N>
+using Pattern = std::array<Eigen::Vector2i, N>;
+
 // DSO's 8-pixel residual pattern, and the single pixel.
-inline std::array<Eigen::Vector2d, 8> DsoPattern8() {
-  return {Eigen::Vector2d(0, -2), Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, -1), Eigen::Vector2d(-2, 0),
-          Eigen::Vector2d(0, 0),  Eigen::Vector2d(2, 0),   Eigen::Vector2d(-1, 1), Eigen::Vector2d(0, 2)};
+inline Pattern<8> DsoPattern8() {
+  return {Eigen::Vector2i(0, -2), Eigen::Vector2i(-1, -1), Eigen::Vector2i(1, -1), Eigen::Vector2i(-2, 0),
+          Eigen::Vector2i(0, 0),  Eigen::Vector2i(2, 0),   Eigen::Vector2i(-1, 1), Eigen::Vector2i(0, 2)};
 }
-inline std::array<Eigen::Vector2d, 1> SinglePixelPattern() { return {Eigen::Vector2d(0, 0)}; }
+inline Pattern<1> SinglePixelPattern() { return {Eigen::Vector2i(0, 0)}; }
 
 namespace internal {
 inline double Scalar(double x) { return x; }
@@ -67,7 +73,7 @@ struct PhotometricObservation {
   const ImageSampler* target_image = nullptr;  // must outlive the cost function
   const cv::Mat1b* target_mask = nullptr;      // optional, same size as the image
 
-  std::array<Eigen::Vector2d, N> offsets{};
+  Pattern<N> offsets{};
   double a = 1.0, b = 0.0;  // brightness: target ~ a * host + b
   std::array<double, N> frozen_outside{};
   bool has_frozen_outside = false;
@@ -107,6 +113,16 @@ struct PhotometricObservation {
     return true;
   }
 
+  // The target image and its derivatives at the pattern pixels around the
+  // projection uv; false if the pattern is not usable there.
+  bool SamplePattern(const Eigen::Vector2d& uv, double* values, double* du, double* dv) const {
+    if (target_mask == nullptr && target_image->EvaluateShifted(uv.x(), uv.y(), offsets, values, du, dv)) return true;
+    if (!PatternUsable(uv.x(), uv.y())) return false;
+    for (int m = 0; m < N; ++m)
+      target_image->Evaluate(uv.x() + offsets[m].x(), uv.y() + offsets[m].y(), &values[m], &du[m], &dv[m]);
+    return true;
+  }
+
   // Programmer errors: a missing image, or a mask of another size.
   void CheckTarget() const {
     CHECK(target_image != nullptr) << "photometric observation without a target image";
@@ -120,23 +136,27 @@ struct PhotometricObservation {
   // point is outside (residuals then hold OutsideResidual(m)).
   template <typename T>
   bool Residuals(const Eigen::Matrix<T, 3, 1>& p_bf, T* residuals) const {
-    const Eigen::Matrix<T, 3, 1> p_cl = T_targetcam_body.linear().cast<T>() * p_bf +
-                                        T_targetcam_body.translation().cast<T>();
-    bool inside = internal::Scalar(p_cl.z()) >= kMinDepth;
-    Eigen::Matrix<T, 2, 1> uv;
-    if (inside) {
-      uv = target_camera.Project(p_cl);
-      inside = PatternUsable(internal::Scalar(uv.x()), internal::Scalar(uv.y()));
+    if constexpr (std::is_same_v<T, double>) {
+      return ResidualsAndJacobian(p_bf, residuals, nullptr, nullptr);
+    } else {
+      const Eigen::Matrix<T, 3, 1> p_cl = T_targetcam_body.linear().cast<T>() * p_bf +
+                                          T_targetcam_body.translation().cast<T>();
+      bool inside = internal::Scalar(p_cl.z()) >= kMinDepth;
+      Eigen::Matrix<T, 2, 1> uv;
+      if (inside) {
+        uv = target_camera.Project(p_cl);
+        inside = PatternUsable(internal::Scalar(uv.x()), internal::Scalar(uv.y()));
+      }
+      if (!inside) {
+        for (int m = 0; m < N; ++m) residuals[m] = T(OutsideResidual(m));
+        return false;
+      }
+      for (int m = 0; m < N; ++m) {
+        const T sample = (*target_image)(uv.x() + T(offsets[m].x()), uv.y() + T(offsets[m].y()));
+        residuals[m] = sample - T(a * host_intensities[m] + b);
+      }
+      return true;
     }
-    if (!inside) {
-      for (int m = 0; m < N; ++m) residuals[m] = T(OutsideResidual(m));
-      return false;
-    }
-    for (int m = 0; m < N; ++m) {
-      const T sample = (*target_image)(uv.x() + T(offsets[m].x()), uv.y() + T(offsets[m].y()));
-      residuals[m] = sample - T(a * host_intensities[m] + b);
-    }
-    return true;
   }
 
   // The same residuals with their analytic derivative, through the same
@@ -149,10 +169,10 @@ struct PhotometricObservation {
     const Eigen::Matrix3d& R_cl_b = T_targetcam_body.linear();
     const Eigen::Vector3d p_cl = R_cl_b * p_bf + T_targetcam_body.translation();
     bool inside = p_cl.z() >= kMinDepth;
-    Eigen::Vector2d uv;
+    double values[N], du[N], dv[N];
     if (inside) {
-      uv = target_camera.Project(p_cl);
-      inside = PatternUsable(uv.x(), uv.y());
+      const Eigen::Vector2d uv = target_camera.Project(p_cl);
+      inside = SamplePattern(uv, values, du, dv);
     }
     if (!inside) {
       for (int m = 0; m < N; ++m) residuals[m] = OutsideResidual(m);
@@ -160,13 +180,11 @@ struct PhotometricObservation {
       if (B != nullptr) B->setZero();
       return false;
     }
-    for (int m = 0; m < N; ++m) {
-      double value, du, dv;
-      target_image->Evaluate(uv.x() + offsets[m].x(), uv.y() + offsets[m].y(), &value, &du, &dv);
-      residuals[m] = value - (a * host_intensities[m] + b);
-      if (G != nullptr) {
-        (*G)(m, 0) = du;
-        (*G)(m, 1) = dv;
+    for (int m = 0; m < N; ++m) residuals[m] = values[m] - (a * host_intensities[m] + b);
+    if (G != nullptr) {
+      for (int m = 0; m < N; ++m) {
+        (*G)(m, 0) = du[m];
+        (*G)(m, 1) = dv[m];
       }
     }
     if (B != nullptr) *B = target_camera.ProjectJacobian(p_cl) * R_cl_b;

@@ -22,6 +22,8 @@
 // form from one block per member with the loss attached, and its
 // Levenberg-Marquardt runs the same iterations. Evaluated without Jacobians
 // (candidate steps) only the norm is meaningful: r_c = [sqrt(c); 0 ...].
+// Evaluate keeps the last system it formed (see System below), so members
+// must not change between calls.
 //
 // Member requirements: kNumResiduals, kNumPoses (7-parameter pose blocks on
 // the PoseManifold), Linearization (a PhotometricLinearization), and
@@ -32,6 +34,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <utility>
@@ -62,14 +65,15 @@ class SquareRootBatch final : public ceres::CostFunction {
     bool want_jacobians = false;
     for (int b = 0; b < kPoses && jacobians != nullptr; ++b) want_jacobians = want_jacobians || jacobians[b] != nullptr;
     Eigen::Map<Eigen::Matrix<double, kD + 1, 1>> r_c(residuals);
+    const System& system = SystemAt(parameters, x.data());
     if (!want_jacobians) {
       r_c.setZero();
-      r_c[0] = std::sqrt(Cost(x.data()));
+      r_c[0] = std::sqrt(system.c);
       return true;
     }
-    Eigen::Matrix<double, kD, kD> H;
-    Eigen::Matrix<double, kD, 1> g;
-    const double c = NormalEquations(x.data(), &H, &g);
+    const Eigen::Matrix<double, kD, kD>& H = system.H;
+    const Eigen::Matrix<double, kD, 1>& g = system.g;
+    const double c = system.c;
     // Square root of H by its eigen-decomposition (H is only semi-definite:
     // a BA pair sees relative motion, 6 of its 12 directions).
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, kD, kD>> eigen(H);
@@ -126,21 +130,31 @@ class SquareRootBatch final : public ceres::CostFunction {
     return {PoseEvaluation(parameters[B])...};
   }
 
-  double Cost(const PoseEvaluation* x) const {
+  // The robustified system at the given parameters, formed at most once per
+  // point: Ceres' Levenberg-Marquardt asks for the cost at a candidate and,
+  // when it takes the step, for the Jacobian at that same point. Forming the
+  // whole system with the cost turns the second pass into a lookup; a
+  // rejected candidate costs the accumulation it did not need, not a second
+  // sampling of every image. (Not for concurrent calls on one batch; Ceres
+  // evaluates a residual block on one thread at a time.)
+  struct System {
+    bool valid = false;
+    std::array<double, 7 * kPoses> parameters{};
+    Eigen::Matrix<double, kD, kD> H;
+    Eigen::Matrix<double, kD, 1> g;
     double c = 0.0;
-    Eigen::Matrix<double, kN, 1> r;
-    for (const Member& m : members_) {
-      m.Evaluate(x, r.data(), nullptr);
-      const double s = r.squaredNorm();
-      if (loss_ == nullptr) {
-        c += s;
-      } else {
-        double rho[3];
-        loss_->Evaluate(s, rho);
-        c += rho[0];
-      }
+  };
+
+  const System& SystemAt(double const* const* parameters, const PoseEvaluation* x) const {
+    bool same = system_.valid;
+    for (int b = 0; b < kPoses && same; ++b)
+      same = std::equal(parameters[b], parameters[b] + 7, system_.parameters.begin() + 7 * b);
+    if (!same) {
+      system_.c = NormalEquations(x, &system_.H, &system_.g);
+      for (int b = 0; b < kPoses; ++b) std::copy(parameters[b], parameters[b] + 7, system_.parameters.begin() + 7 * b);
+      system_.valid = true;
     }
-    return c;
+    return system_;
   }
 
   // Ceres' Corrector on one member (its residuals and image gradients, the
@@ -166,6 +180,7 @@ class SquareRootBatch final : public ceres::CostFunction {
 
   std::vector<Member> members_;
   const ceres::LossFunction* loss_;
+  mutable System system_;
 };
 
 }  // namespace pdlvo

@@ -25,13 +25,13 @@ double Millis(std::chrono::steady_clock::time_point since) {
 }
 
 template <int N>
-std::array<Eigen::Vector2d, N> Pattern();
+Pattern<N> PatternOf();
 template <>
-std::array<Eigen::Vector2d, 8> Pattern<8>() {
+Pattern<8> PatternOf<8>() {
   return DsoPattern8();
 }
 template <>
-std::array<Eigen::Vector2d, 1> Pattern<1>() {
+Pattern<1> PatternOf<1>() {
   return SinglePixelPattern();
 }
 
@@ -74,7 +74,7 @@ void Tracker::SetKeyframe(const std::vector<ImagePyramid>& pyramids, const std::
       const Eigen::Vector2d uk = PinholeCamera::ToLevel(dp.pixel, k);
       bool valid = true;
       for (int m = 0; m < (eight ? 8 : 1) && valid; ++m) {
-        const Eigen::Vector2d q = uk + (eight ? pattern8[m] : Eigen::Vector2d::Zero());
+        const Eigen::Vector2d q = uk + (eight ? pattern8[m] : Eigen::Vector2i::Zero()).cast<double>();
         valid = sampler.InBounds(q.x(), q.y());
         if (valid) hp.intensities[k][m] = sampler(q.x(), q.y());
       }
@@ -89,7 +89,7 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
   CHECK_EQ(static_cast<int>(current.size()), rig_.num_cameras());
   const auto start = std::chrono::steady_clock::now();
   const int n = rig_.num_cameras();
-  const auto pattern = Pattern<N>();
+  const auto pattern = PatternOf<N>();
   TrackingResult result;
   result.brightness = brightness_;
   Eigen::Matrix<double, 7, 1> x = PoseToVector(initial);

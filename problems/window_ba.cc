@@ -100,7 +100,7 @@ std::vector<BlockT> Select(const Rig& rig, const std::vector<WindowKeyframe>& ke
       const Eigen::Vector2d uk = PinholeCamera::ToLevel(dp.pixel, level);
       bool host_ok = true;
       for (int m = 0; m < kN && host_ok; ++m) {
-        const Eigen::Vector2d q = uk + pattern[m];
+        const Eigen::Vector2d q = uk + pattern[m].cast<double>();
         host_ok = images.samplers[s][j].InBounds(q.x(), q.y());
         if (host_ok) host[m] = images.samplers[s][j](q.x(), q.y());
       }

@@ -10,7 +10,9 @@
 #include <ceres/jet.h>
 #include <glog/logging.h>
 
+#include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "core/image.h"
@@ -50,6 +52,34 @@ class ImageSampler {
     *value = top + fy * (bottom - top);
     *du = (i10 - i00) + fy * ((i11 - i01) - (i10 - i00));
     *dv = bottom - top;
+  }
+
+  // Value and derivatives at (u + o_m.x, v + o_m.y) for N integer offsets
+  // o_m: one cell position and one pair of weights serve every sample. Returns
+  // false, writing nothing, unless every sample lies in [0, width - 1) x
+  // [0, height - 1) (below the last column and row, where Evaluate clamps);
+  // there the results equal Evaluate's up to rounding.
+  template <std::size_t N>
+  bool EvaluateShifted(double u, double v, const std::array<Eigen::Vector2i, N>& offsets, double* value, double* du,
+                       double* dv) const {
+    if (!(u >= 0.0 && v >= 0.0 && u < width_ && v < height_)) return false;
+    const int x0 = static_cast<int>(u), y0 = static_cast<int>(v);
+    for (const Eigen::Vector2i& o : offsets) {
+      const int x = x0 + o.x(), y = y0 + o.y();
+      if (x < 0 || y < 0 || x > width_ - 2 || y > height_ - 2) return false;
+    }
+    const double fx = u - x0, fy = v - y0;
+    const float* centre = data_ + y0 * stride_ + x0;
+    for (std::size_t m = 0; m < N; ++m) {
+      const float* p = centre + offsets[m].y() * stride_ + offsets[m].x();
+      const double i00 = p[0], i10 = p[1], i01 = p[stride_], i11 = p[stride_ + 1];
+      const double top = i00 + fx * (i10 - i00);
+      const double bottom = i01 + fx * (i11 - i01);
+      value[m] = top + fy * (bottom - top);
+      du[m] = (i10 - i00) + fy * ((i11 - i01) - (i10 - i00));
+      dv[m] = bottom - top;
+    }
+    return true;
   }
 
   double operator()(double u, double v) const {

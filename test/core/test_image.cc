@@ -82,6 +82,36 @@ TEST(ImageSampler, JetCarriesTheSameDerivative) {
   EXPECT_EQ(r.v[1], dv);
 }
 
+TEST(ImageSampler, ShiftedSamplesEqualSingleSamplesAndStopShortOfTheLastRowAndColumn) {
+  const ImageF img = MakeImage(40, 30, [](double u, double v) { return 100.0 + 50.0 * std::sin(0.3 * u + 0.2 * v); });
+  const ImageSampler sampler(img);
+  const std::array<Eigen::Vector2i, 3> offsets = {Eigen::Vector2i(-2, 0), Eigen::Vector2i(1, -1),
+                                                  Eigen::Vector2i(0, 2)};
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> U(2, 38), V(1, 27);
+  double value[3], du[3], dv[3];
+  for (int i = 0; i < 200; ++i) {
+    const double u = U(rng), v = V(rng);
+    ASSERT_TRUE(sampler.EvaluateShifted<3>(u, v, offsets, value, du, dv)) << u << " " << v;
+    for (int m = 0; m < 3; ++m) {
+      double value1, du1, dv1;
+      sampler.Evaluate(u + offsets[m].x(), v + offsets[m].y(), &value1, &du1, &dv1);
+      EXPECT_NEAR(value[m], value1, 1e-9);
+      EXPECT_NEAR(du[m], du1, 1e-9);
+      EXPECT_NEAR(dv[m], dv1, 1e-9);
+    }
+  }
+  // Every sample must lie in [0, 39) x [0, 29): offset (1, -1) reaches u = 39
+  // from u = 38, offset (0, 2) reaches v = 29 from v = 27.
+  EXPECT_TRUE(sampler.EvaluateShifted<3>(37.99, 26.99, offsets, value, du, dv));
+  EXPECT_FALSE(sampler.EvaluateShifted<3>(38.0, 20.0, offsets, value, du, dv));
+  EXPECT_FALSE(sampler.EvaluateShifted<3>(20.0, 27.0, offsets, value, du, dv));
+  EXPECT_FALSE(sampler.EvaluateShifted<3>(1.99, 20.0, offsets, value, du, dv));
+  EXPECT_FALSE(sampler.EvaluateShifted<3>(20.0, 0.99, offsets, value, du, dv));
+  EXPECT_FALSE(sampler.EvaluateShifted<3>(std::nan(""), 20.0, offsets, value, du, dv));
+  EXPECT_FALSE(sampler.EvaluateShifted<3>(1e30, 20.0, offsets, value, du, dv));
+}
+
 TEST(ImagePyramid, AveragingFollowsThePixelCentreConvention) {
   // A horizontal ramp I = u: level k at pixel u_k holds the level-0 coordinate
   // of that pixel's centre, FromLevel(u_k, k).

@@ -27,7 +27,7 @@ Eigen::Matrix<double, N, 6> Tangent(const Eigen::Matrix<double, N, 7, Eigen::Row
 }
 
 template <int N>
-void CompareTracking(int host_cam, int target_cam, const std::array<Eigen::Vector2d, N>& pattern) {
+void CompareTracking(int host_cam, int target_cam, const Pattern<N>& pattern) {
   const TestScene scene;
   std::mt19937 rng(100 * host_cam + target_cam + N);
   int compared = 0;
@@ -56,7 +56,7 @@ void CompareTracking(int host_cam, int target_cam, const std::array<Eigen::Vecto
 }
 
 template <int N>
-void CompareBA(int host_cam, int target_cam, const std::array<Eigen::Vector2d, N>& pattern) {
+void CompareBA(int host_cam, int target_cam, const Pattern<N>& pattern) {
   const TestScene scene;
   std::mt19937 rng(1000 + 100 * host_cam + target_cam + N);
   int compared = 0;

@@ -61,7 +61,7 @@ struct TestScene {
 template <int N>
 PhotometricObservation<N> RandomObservation(std::mt19937& rng, const TestScene& scene, int host_cam, int target_cam,
                                             const Eigen::Isometry3d& T_bf_bk,
-                                            const std::array<Eigen::Vector2d, N>& pattern) {
+                                            const Pattern<N>& pattern) {
   std::uniform_real_distribution<double> U(15, kWidth - 16), V(15, kHeight - 16), D(2.0, 20.0), I(0, 255),
       A(0.8, 1.2), B(-10, 10);
   PhotometricObservation<N> obs;
