@@ -114,8 +114,7 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
       intrinsics[c] = rig_.cameras[c].intrinsics.AtLevel(level);
       available[c] = true;
     }
-    // The finest level starts at the converged coarser estimate: one selection suffices.
-    const int passes = level == 0 ? 1 : options_.reselections;
+    const int passes = level < options_.single_selection_below ? 1 : options_.reselections;
     for (int pass = 0; pass < passes; ++pass) {
       const Eigen::Isometry3d T = PoseFromArray(x.data());
       // Select the pairs at the current estimate.
@@ -240,8 +239,8 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
       solver_options.num_threads = 1;
       solver_options.minimizer_progress_to_stdout = false;
       solver_options.logging_type = ceres::SILENT;
-      solver_options.function_tolerance = 1e-5;
-      solver_options.parameter_tolerance = 1e-7;
+      solver_options.function_tolerance = options_.function_tolerance;
+      solver_options.parameter_tolerance = options_.parameter_tolerance;
       ceres::Solver::Summary summary;
       ceres::Solve(solver_options, &problem, &summary);
       stats.iterations += static_cast<int>(summary.iterations.size()) - 1;

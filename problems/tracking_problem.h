@@ -29,8 +29,15 @@ struct TrackingOptions {
   double loss_scale = 9.0;           // per pattern pixel, intensity units
   int pattern_size = 8;              // 8 (DSO) or 1
   int max_levels = 5;                // coarsest level used (pyramids permitting)
-  int iterations_per_solve = 8;
-  int reselections = 2;              // solves per level
+  int iterations_per_solve = 8;      // the coarsest level may take twice as many
+  int reselections = 2;              // solves per level above single_selection_below
+  // Levels below this one select the pairs once: they start from the
+  // converged estimate of the coarser level, so points hardly change camera.
+  int single_selection_below = 2;
+  // Ceres' stopping rules per solve: relative cost decrease, and step size
+  // relative to the pose's 7 parameters.
+  double function_tolerance = 1e-4;
+  double parameter_tolerance = 1e-7;
   // Level k uses every (2^k)-th point, at most coarse_stride apart: coarse
   // images need far fewer points to find the basin, and they cost as much.
   int max_coarse_stride = 8;

@@ -42,6 +42,9 @@ void ReadTracking(StrictYamlMap& map, TrackingOptions* o) {
   o->max_levels = map.GetIntInRange("max_levels", o->max_levels, 1, kIntMax);
   o->iterations_per_solve = map.GetIntInRange("iterations_per_solve", o->iterations_per_solve, 1, kIntMax);
   o->reselections = map.GetIntInRange("reselections", o->reselections, 1, kIntMax);
+  o->single_selection_below = map.GetIntInRange("single_selection_below", o->single_selection_below, 0, kIntMax);
+  o->function_tolerance = map.GetDoubleInRange("function_tolerance", o->function_tolerance, 0.0, 1.0);
+  o->parameter_tolerance = map.GetDoubleInRange("parameter_tolerance", o->parameter_tolerance, 0.0, 1.0);
   o->max_coarse_stride = map.GetIntInRange("max_coarse_stride", o->max_coarse_stride, 1, kIntMax);
   o->outlier_rms = map.GetPositiveDouble("outlier_rms", o->outlier_rms);
   o->saturation = map.GetPositiveDouble("saturation", o->saturation);
@@ -122,6 +125,9 @@ void WriteTracking(const TrackingOptions& o, YAML::Emitter& out) {
   Put(out, "max_levels", o.max_levels);
   Put(out, "iterations_per_solve", o.iterations_per_solve);
   Put(out, "reselections", o.reselections);
+  Put(out, "single_selection_below", o.single_selection_below);
+  Put(out, "function_tolerance", o.function_tolerance);
+  Put(out, "parameter_tolerance", o.parameter_tolerance);
   Put(out, "max_coarse_stride", o.max_coarse_stride);
   Put(out, "outlier_rms", o.outlier_rms);
   Put(out, "saturation", o.saturation);

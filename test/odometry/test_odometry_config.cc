@@ -57,6 +57,8 @@ TEST(OdometryConfig, WriteThenReadGivesIdenticalOptions) {
   options.tracking.cameras = {0, 3};
   options.tracking.loss = "tukey";
   options.tracking.loss_scale = 0.1;  // not exact in binary: must still read back bit for bit
+  options.tracking.single_selection_below = 3;
+  options.tracking.function_tolerance = 3e-4;
   options.ba.relative_eigenvalue_threshold = 1.0 / 3.0;
   options.projection.max_depth_m = 61.25;
   options.selection.target_total = 1234;
@@ -69,6 +71,8 @@ TEST(OdometryConfig, WriteThenReadGivesIdenticalOptions) {
   EXPECT_EQ(read.tracking.cameras, (std::vector<int>{0, 3}));
   EXPECT_EQ(read.tracking.loss, "tukey");
   EXPECT_EQ(read.tracking.loss_scale, 0.1);
+  EXPECT_EQ(read.tracking.single_selection_below, 3);
+  EXPECT_EQ(read.tracking.function_tolerance, 3e-4);
   EXPECT_EQ(read.ba.relative_eigenvalue_threshold, 1.0 / 3.0);
   EXPECT_EQ(read.projection.max_depth_m, 61.25);
   EXPECT_EQ(read.selection.target_total, 1234);
@@ -147,6 +151,8 @@ TEST(OdometryConfig, ErrorsNameTheFileAndTheKey) {
       {"tracking:\n  loss_scale: -1\n", "'loss_scale'"},    // out of range
       {"tracking:\n  min_inlier_fraction: 1.5\n", "'min_inlier_fraction'"},
       {"tracking:\n  pattern_size: 4\n", "'pattern_size'"},
+      {"tracking:\n  function_tolerance: 2\n", "'function_tolerance'"},
+      {"tracking:\n  single_selection_below: -1\n", "'single_selection_below'"},
       {"tracking:\n  loss: hubr\n", "'loss'"},
       {"selection:\n  border_px: 1\n", "'border_px'"},
       {"projection:\n  max_depth_m: 0.4\n", "'max_depth_m'"},
