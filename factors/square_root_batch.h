@@ -118,9 +118,13 @@ class SquareRootBatch final : public ceres::CostFunction {
       const Eigen::Matrix2d W = G.transpose() * G;
       const Eigen::Vector2d v = G.transpose() * r;
       const Eigen::Matrix<double, 2, kD> WD = W * lin.D;
-      H->noalias() += lin.D.transpose().lazyProduct(WD);
+      // D^T (W D), upper triangle only (H is symmetric).
+      for (int col = 0; col < kD; ++col)
+        for (int row = 0; row <= col; ++row) (*H)(row, col) += lin.D(0, row) * WD(0, col) + lin.D(1, row) * WD(1, col);
       g->noalias() += lin.D.transpose() * v;
     }
+    for (int col = 0; col < kD; ++col)
+      for (int row = col + 1; row < kD; ++row) (*H)(row, col) = (*H)(col, row);
     return c;
   }
 

@@ -4,15 +4,6 @@
 
 namespace pdlvo {
 
-Eigen::Matrix<double, 2, 3> PinholeCamera::ProjectJacobian(const Eigen::Vector3d& p) const {
-  const double inv_z = 1.0 / p.z();
-  const double inv_z2 = inv_z * inv_z;
-  Eigen::Matrix<double, 2, 3> J;
-  J << fx * inv_z, 0.0, -fx * p.x() * inv_z2,  //
-      0.0, fy * inv_z, -fy * p.y() * inv_z2;
-  return J;
-}
-
 Eigen::Vector3d PinholeCamera::Unproject(const Eigen::Vector2d& uv, double depth) const {
   return {depth * (uv.x() - cx) / fx, depth * (uv.y() - cy) / fy, depth};
 }

@@ -23,7 +23,14 @@ struct PinholeCamera {
   }
 
   // d Project / d p (2x3).
-  Eigen::Matrix<double, 2, 3> ProjectJacobian(const Eigen::Vector3d& p) const;
+  Eigen::Matrix<double, 2, 3> ProjectJacobian(const Eigen::Vector3d& p) const {
+    const double inv_z = 1.0 / p.z();
+    const double inv_z2 = inv_z * inv_z;
+    Eigen::Matrix<double, 2, 3> J;
+    J << fx * inv_z, 0.0, -fx * p.x() * inv_z2,  //
+        0.0, fy * inv_z, -fy * p.y() * inv_z2;
+    return J;
+  }
 
   // The point at depth z = depth (not range) seen at pixel uv.
   Eigen::Vector3d Unproject(const Eigen::Vector2d& uv, double depth) const;

@@ -38,12 +38,6 @@ Eigen::Matrix3d SE3LeftJacobianQ(const Eigen::Vector3d& rho, const Eigen::Vector
 
 }  // namespace
 
-Eigen::Matrix3d Hat(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
-  return m;
-}
-
 Eigen::Vector3d Vee(const Eigen::Matrix3d& m) { return {m(2, 1), m(0, 2), m(1, 0)}; }
 
 Eigen::Quaterniond SO3ExpQuaternion(const Eigen::Vector3d& phi) {

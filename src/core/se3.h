@@ -14,7 +14,11 @@ using Vector6d = Eigen::Matrix<double, 6, 1>;
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
 
 // Skew-symmetric matrix: Hat(a) * b == a.cross(b).
-Eigen::Matrix3d Hat(const Eigen::Vector3d& v);
+inline Eigen::Matrix3d Hat(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
+  return m;
+}
 Eigen::Vector3d Vee(const Eigen::Matrix3d& m);
 
 // SO(3) exponential as a unit quaternion and as a matrix.
