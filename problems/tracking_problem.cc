@@ -114,17 +114,32 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
       intrinsics[c] = rig_.cameras[c].intrinsics.AtLevel(level);
       available[c] = true;
     }
+    // What every block of a (keyframe camera j, current camera l) pair shares
+    // at this level: a block starts as a copy of it.
+    std::vector<PhotometricObservation<N>> pair_blocks(n * n);
+    for (int j : cameras_) {
+      for (int l : cameras_) {
+        if (!available[l]) continue;
+        PhotometricObservation<N>& obs = pair_blocks[j * n + l];
+        obs.host_camera = rig_.cameras[j].intrinsics;
+        obs.T_hostcam_body = rig_.cameras[j].T_cam_body;
+        obs.T_targetcam_body = rig_.cameras[l].T_cam_body;
+        obs.target_camera = intrinsics[l];
+        obs.target_image = &samplers[l];
+        obs.offsets = pattern;
+      }
+    }
     const int passes = level < options_.single_selection_below ? 1 : options_.reselections;
     for (int pass = 0; pass < passes; ++pass) {
       const Eigen::Isometry3d T = PoseFromArray(x.data());
       // Select the pairs at the current estimate.
+      const int stride = std::min(1 << level, std::max(1, options_.max_coarse_stride));
       std::vector<PhotometricObservation<N>> blocks;
-      blocks.reserve(2 * points_.size());
+      blocks.reserve(2 * (points_.size() / stride + 1));
       std::vector<const HostPoint*> hosts;  // per block
       std::vector<int> targets;            // per block
       std::vector<double> block_rms;       // per block, at the current estimate
       std::vector<std::array<double, N>> target_intensities;  // per block
-      const int stride = std::min(1 << level, std::max(1, options_.max_coarse_stride));
       for (std::size_t index = 0; index < points_.size(); index += stride) {
         const HostPoint& hp = points_[index];
         if (!hp.valid[level]) continue;
@@ -136,21 +151,18 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
           if (p_cl.z() < kMinDepth) continue;
           const Eigen::Vector2d uv = intrinsics[l].Project(p_cl);
           if (!intrinsics[l].IsInside(uv, kPatternRadius)) continue;
-          PhotometricObservation<N> obs;
+          PhotometricObservation<N>& obs = blocks.emplace_back(pair_blocks[hp.camera * n + l]);
           obs.host_pixel = hp.pixel;
           obs.host_depth = hp.depth;
-          obs.host_camera = rig_.cameras[hp.camera].intrinsics;
-          obs.T_hostcam_body = rig_.cameras[hp.camera].T_cam_body;
           for (int m = 0; m < N; ++m) obs.host_intensities[m] = hp.intensities[level][m];
-          obs.T_targetcam_body = target.T_cam_body;
-          obs.target_camera = intrinsics[l];
-          obs.target_image = &samplers[l];
-          obs.offsets = pattern;
           const Brightness& ab = result.brightness[hp.camera][l];
           obs.a = ab.a;
           obs.b = ab.b;
           double r[N];
-          if (!obs.Residuals(p_bf, r)) continue;
+          if (!obs.Residuals(p_bf, r)) {
+            blocks.pop_back();
+            continue;
+          }
           double sq = 0.0;
           for (int m = 0; m < N; ++m) sq += r[m] * r[m];
           std::array<double, N> targets_m;
@@ -160,10 +172,12 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
             targets_m[m] = r[m] + ab.a * obs.host_intensities[m] + ab.b;
             saturated = saturated || targets_m[m] >= options_.saturation;
           }
-          if (saturated) continue;  // a clipped pixel says nothing about the motion
+          if (saturated) {  // a clipped pixel says nothing about the motion
+            blocks.pop_back();
+            continue;
+          }
           block_rms.push_back(std::sqrt(sq / N));
           target_intensities.push_back(targets_m);
-          blocks.push_back(obs);
           hosts.push_back(&hp);
           targets.push_back(l);
         }
@@ -177,10 +191,12 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
         std::size_t kept = 0;
         for (std::size_t i = 0; i < blocks.size(); ++i) {
           if (block_rms[i] > threshold) continue;
-          blocks[kept] = blocks[i];
-          hosts[kept] = hosts[i];
-          targets[kept] = targets[i];
-          target_intensities[kept] = target_intensities[i];
+          if (kept != i) {
+            blocks[kept] = blocks[i];
+            hosts[kept] = hosts[i];
+            targets[kept] = targets[i];
+            target_intensities[kept] = target_intensities[i];
+          }
           ++kept;
         }
         blocks.resize(kept);
@@ -189,6 +205,12 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
         target_intensities.resize(kept);
       }
       std::vector<std::vector<std::vector<IntensityPair>>> samples(n, std::vector<std::vector<IntensityPair>>(n));
+      {
+        Eigen::MatrixXi count = Eigen::MatrixXi::Zero(n, n);
+        for (std::size_t i = 0; i < blocks.size(); ++i) count(hosts[i]->camera, targets[i]) += N;
+        for (int j = 0; j < n; ++j)
+          for (int l = 0; l < n; ++l) samples[j][l].reserve(count(j, l));
+      }
       for (std::size_t i = 0; i < blocks.size(); ++i) {
         for (int m = 0; m < N; ++m)
           samples[hosts[i]->camera][targets[i]].push_back({blocks[i].host_intensities[m], target_intensities[i][m]});
