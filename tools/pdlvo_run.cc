@@ -190,10 +190,10 @@ int main(int argc, char** argv) {
     std::FILE* timing = std::fopen(timing_path.c_str(), "w");
     if (timing == nullptr) throw pdlvo::FileError(timing_path, "cannot open for writing");
     std::fprintf(timing, "index,timestamp,tracked,keyframe,track_ms,frontend_ms,ba_ms,frame_ms,rmse,inlier_fraction,guess,"
-                         "explained_variance,missing_cameras,dark_cameras,scan_points\n");
+                         "explained_variance,missing_cameras,dark_cameras,scan_points,read_ms\n");
     const std::optional<pdlvo::Trajectory>& ground_truth = reader.ground_truth();
     pdlvo::Trajectory estimate;
-    std::vector<double> track_ms, ba_ms, frame_ms;
+    std::vector<double> track_ms, ba_ms, frame_ms, read_ms;
     int tracked = 0, frames_with_faults = 0;
     // Keyframes are written out as their poses become final: the odometry
     // keeps only the window, the run only the poses (for keyframes.tum, in
@@ -212,7 +212,9 @@ int main(int argc, char** argv) {
     std::signal(SIGTERM, RequestStop);
     for (int i = FLAGS_start_frame; i < end && !stop_requested; ++i) {
       // A missing or corrupt image or scan costs that image or scan, not the run.
+      const auto read_start = std::chrono::steady_clock::now();
       const pdlvo::Frame frame = reader.ReadFrameTolerant(i);
+      read_ms.push_back(1000.0 * Seconds(read_start));
       for (const std::string& fault : frame.faults)
         std::fprintf(stderr, "\rpdlvo_run: frame %d: %s; going on without it\n", frame.index, fault.c_str());
       frames_with_faults += !frame.faults.empty();
@@ -223,11 +225,11 @@ int main(int argc, char** argv) {
       if (r.ba_ms > 0) ba_ms.push_back(r.ba_ms);
       tracked += r.tracked;
       write_keyframes(odometry.TakeFinishedKeyframes());
-      std::fprintf(timing, "%d,%.9f,%d,%d,%.3f,%.3f,%.3f,%.3f,%.4f,%.4f,%d,%.4f,%s,%s,%zu\n", r.index,
+      std::fprintf(timing, "%d,%.9f,%d,%d,%.3f,%.3f,%.3f,%.3f,%.4f,%.4f,%d,%.4f,%s,%s,%zu,%.3f\n", r.index,
                    r.timestamp, r.tracked ? 1 : 0, r.keyframe ? 1 : 0, r.track_ms, r.frontend_ms, r.ba_ms,
                    frame_ms.back(), r.tracking.rmse, r.tracking.inlier_fraction, r.tracking.guess,
                    r.tracking.explained_variance, MissingCameras(frame).c_str(), CameraList(r.dark_cameras).c_str(),
-                   frame.scan.size());
+                   frame.scan.size(), read_ms.back());
       std::fflush(timing);
       const pdlvo::StampedPose pose{r.timestamp, r.T_w_b};
       trajectory_writer.Append(pose);
@@ -249,13 +251,16 @@ int main(int argc, char** argv) {
         ground_truth ? pdlvo::EvaluateAte(*ground_truth, estimate) : std::nullopt;
     pdlvo::WriteTrajectoryPlot(estimate, ate ? &*ate : nullptr, (out / "trajectory.png").string());
 
-    // N frames x the mean frame interval, against the wall time of the loop
-    // (reading and writing included): above 1 is faster than real time.
-    const double duration_s = estimate.size() >= 2 ? (estimate.back().t - estimate.front().t) * estimate.size() /
-                                                         (estimate.size() - 1.0)
+    // Real-time factors (above 1 is faster than real time): the mean frame
+    // interval against the odometry's work per frame, and N frames x the
+    // interval against the wall time of the loop (reading and writing included).
+    const double interval_s = estimate.size() >= 2 ? (estimate.back().t - estimate.front().t) / (estimate.size() - 1.0)
                                                    : std::numeric_limits<double>::quiet_NaN();
-    double mean_ms = 0.0;
+    const double duration_s = interval_s * estimate.size();
+    double mean_ms = 0.0, mean_read_ms = 0.0;
     for (double ms : frame_ms) mean_ms += ms / frame_ms.size();
+    for (double ms : read_ms) mean_read_ms += ms / read_ms.size();
+    const double realtime_factor = 1000.0 * interval_s / mean_ms;
     pdlvo::JsonObjectWriter json;
     json.AddInteger("frames", static_cast<int64_t>(estimate.size()));
     json.AddInteger("tracked_frames", tracked);
@@ -264,9 +269,9 @@ int main(int argc, char** argv) {
     json.AddInteger("map_points", static_cast<int64_t>(map_points));
     json.AddNumber("path_length_m", pdlvo::PathLength(estimate));
     std::printf("pdlvo_run: %zu frames, %d tracked, %zu keyframes, %.1f ms per frame (tracking median %.1f ms, BA "
-                "median %.1f ms), %.2f x real time\n",
-                estimate.size(), tracked, keyframes.size(), mean_ms, Median(track_ms), Median(ba_ms),
-                duration_s / run_s);
+                "median %.1f ms), %.2f x real time; reading %.1f ms per frame, %.2f x real time with it\n",
+                estimate.size(), tracked, keyframes.size(), mean_ms, Median(track_ms), Median(ba_ms), realtime_factor,
+                mean_read_ms, duration_s / run_s);
     if (ate) {
       json.AddNumber("gt_path_length_m", ate->ape.path_length_m);
       json.AddNumber("ate_rmse_m", ate->ape.stats.rmse);
@@ -286,7 +291,9 @@ int main(int argc, char** argv) {
     json.AddNumber("tracking_ms_median", Median(track_ms));
     json.AddNumber("ba_ms_median", Median(ba_ms));
     json.AddNumber("frame_ms_mean", mean_ms);
-    json.AddNumber("realtime_factor", duration_s / run_s);
+    json.AddNumber("realtime_factor", realtime_factor);
+    json.AddNumber("read_ms_mean", mean_read_ms);
+    json.AddNumber("wall_realtime_factor", duration_s / run_s);
     json.WriteFile((out / "metrics.json").string());
     std::printf("wrote %s: trajectory.tum, keyframes.tum, map.pcd (%zu points), trajectory.png, metrics.json, "
                 "timing.csv, config_effective.yaml\n",

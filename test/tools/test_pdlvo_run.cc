@@ -82,9 +82,16 @@ TEST(PdlvoRun, WritesEveryOutput) {
   const auto metrics = ParseFlatJson(ReadText(dir.File("o/metrics.json")));
   for (const char* key : {"frames", "tracked_frames", "keyframes", "map_points", "path_length_m", "gt_path_length_m",
                           "ate_rmse_m", "ate_percent", "rpe_trans_rmse_m", "rpe_delta_s", "rpe_delta_frames",
-                          "tracking_ms_median", "ba_ms_median", "frame_ms_mean", "realtime_factor"}) {
+                          "tracking_ms_median", "ba_ms_median", "frame_ms_mean", "realtime_factor", "read_ms_mean",
+                          "wall_realtime_factor"}) {
     EXPECT_EQ(metrics.count(key), 1u) << key;
   }
+  // The real-time factor counts the odometry's work, not the reads: the
+  // 0.2 s frame interval of campus_day over frame_ms_mean.
+  EXPECT_NEAR(std::stod(metrics.at("realtime_factor")), 200.0 / std::stod(metrics.at("frame_ms_mean")),
+              1e-6 * std::stod(metrics.at("realtime_factor")));
+  EXPECT_GT(std::stod(metrics.at("read_ms_mean")), 0.0);
+  EXPECT_LT(std::stod(metrics.at("wall_realtime_factor")), std::stod(metrics.at("realtime_factor")));
   EXPECT_EQ(metrics.at("frames"), "6");
   EXPECT_EQ(metrics.at("rpe_delta_s"), "1");
   EXPECT_EQ(metrics.at("rpe_delta_frames"), "5");  // campus_day runs at 5 frames/s
@@ -243,6 +250,7 @@ TEST(PdlvoRun, AMissingImageOrACorruptScanCostsOnlyItself) {
   EXPECT_EQ(TimingRow(timing, 4)["missing_cameras"], "");
   EXPECT_EQ(TimingRow(timing, 5)["scan_points"], "0");
   EXPECT_NE(TimingRow(timing, 4)["scan_points"], "0");
+  EXPECT_GT(std::stod(TimingRow(timing, 4)["read_ms"]), 0.0);
   const auto metrics = ParseFlatJson(ReadText(dir.File("o/metrics.json")));
   EXPECT_EQ(metrics.at("frames_with_faults"), "2");
   EXPECT_EQ(metrics.at("tracked_frames"), "8");
