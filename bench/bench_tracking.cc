@@ -56,11 +56,28 @@ void Run(benchmark::State& state, bool analytic, bool cross_view) {
   state.counters["iterations"] = r.iterations;
   state.counters["blocks"] = r.residuals;
   state.counters["success"] = r.success;
-  // Where the time goes: milliseconds and iterations per pyramid level.
+  // Where the time goes: milliseconds and iterations per pyramid level, and
+  // the phases summed over the levels (of the last track).
+  TrackingLevelStats sum;
   for (const TrackingLevelStats& level : r.levels) {
     state.counters["ms_L" + std::to_string(level.level)] = level.time_ms;
     state.counters["it_L" + std::to_string(level.level)] = level.iterations;
+    sum.time_ms += level.time_ms;
+    sum.select_ms += level.select_ms;
+    sum.brightness_ms += level.brightness_ms;
+    sum.build_ms += level.build_ms;
+    sum.evaluate_ms += level.evaluate_ms;
+    sum.linear_solve_ms += level.linear_solve_ms;
+    sum.solver_other_ms += level.solver_other_ms;
   }
+  state.counters["select_ms"] = sum.select_ms;
+  state.counters["brightness_ms"] = sum.brightness_ms;
+  state.counters["build_ms"] = sum.build_ms;
+  state.counters["evaluate_ms"] = sum.evaluate_ms;
+  state.counters["linear_ms"] = sum.linear_solve_ms;
+  state.counters["ceres_other_ms"] = sum.solver_other_ms;
+  state.counters["statistics_ms"] = sum.time_ms - sum.select_ms - sum.brightness_ms - sum.build_ms -
+                                    sum.evaluate_ms - sum.linear_solve_ms - sum.solver_other_ms;
 }
 
 void BM_TrackAnalytic(benchmark::State& s) { Run(s, true, true); }

@@ -131,6 +131,12 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
     }
     const int passes = level < options_.single_selection_below ? 1 : options_.reselections;
     for (int pass = 0; pass < passes; ++pass) {
+      auto phase_start = std::chrono::steady_clock::now();
+      // Adds the time since the last call to *ms.
+      const auto lap = [&phase_start](double* ms) {
+        *ms += Millis(phase_start);
+        phase_start = std::chrono::steady_clock::now();
+      };
       const Eigen::Isometry3d T = PoseFromArray(x.data());
       // Select the pairs at the current estimate.
       const int stride = std::min(1 << level, std::max(1, options_.max_coarse_stride));
@@ -204,6 +210,7 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
         targets.resize(kept);
         target_intensities.resize(kept);
       }
+      lap(&stats.select_ms);
       std::vector<std::vector<std::vector<IntensityPair>>> samples(n, std::vector<std::vector<IntensityPair>>(n));
       {
         Eigen::MatrixXi count = Eigen::MatrixXi::Zero(n, n);
@@ -232,6 +239,7 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
         for (int m = 0; m < N; ++m) r[m] = target_intensities[i][m] - (ab.a * blocks[i].host_intensities[m] + ab.b);
         blocks[i].SetOutsideResiduals(r);
       }
+      lap(&stats.brightness_ms);
       stats.residuals = static_cast<int>(blocks.size());
       if (static_cast<int>(blocks.size()) < options_.min_residuals) break;
 
@@ -254,6 +262,7 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
               loss.get(), x.data());
         }
       }
+      lap(&stats.build_ms);
       ceres::Solver::Options solver_options;
       solver_options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
       solver_options.max_num_iterations = level == levels - 1 ? 2 * options_.iterations_per_solve
@@ -266,6 +275,14 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
       ceres::Solver::Summary summary;
       ceres::Solve(solver_options, &problem, &summary);
       stats.iterations += static_cast<int>(summary.iterations.size()) - 1;
+      const double evaluate_ms =
+          1e3 * (summary.residual_evaluation_time_in_seconds + summary.jacobian_evaluation_time_in_seconds);
+      const double linear_ms = 1e3 * summary.linear_solver_time_in_seconds;
+      stats.evaluate_ms += evaluate_ms;
+      stats.linear_solve_ms += linear_ms;
+      double solve_ms = 0.0;
+      lap(&solve_ms);
+      stats.solver_other_ms += solve_ms - evaluate_ms - linear_ms;
       // RMSE per pattern pixel over the blocks at the solution.
       // Explained variance per pair: 1 - sum r^2 / sum (target - pair mean)^2.
       double sq = 0.0;

@@ -72,6 +72,17 @@ struct TrackingLevelStats {
   double rmse = 0.0;
   int iterations = 0;
   double time_ms = 0.0;
+  // Where time_ms goes, summed over the level's selections: choosing the
+  // blocks (projection, sampling, outliers), brightness, building the
+  // problem, Ceres' evaluations of the residual block (cost, gradient and
+  // Gauss-Newton system), Ceres' linear solves, the rest of Ceres' solve;
+  // what remains of time_ms is the statistics after each solve.
+  double select_ms = 0.0;
+  double brightness_ms = 0.0;
+  double build_ms = 0.0;
+  double evaluate_ms = 0.0;
+  double linear_solve_ms = 0.0;
+  double solver_other_ms = 0.0;
 };
 
 struct TrackingResult {

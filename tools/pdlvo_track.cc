@@ -108,8 +108,10 @@ int main(int argc, char** argv) {
     std::printf("rmse %.3f over %d blocks (%.1f%% inliers), %d iterations, %.1f ms; explained variance %.3f\n",
                 r.rmse, r.residuals, 100.0 * r.inlier_fraction, r.iterations, r.time_ms, r.explained_variance);
     for (const auto& l : r.levels)
-      std::printf("  level %d: %5d blocks, rmse %7.3f, %2d iterations, %.1f ms\n", l.level, l.residuals, l.rmse,
-                  l.iterations, l.time_ms);
+      std::printf("  level %d: %5d blocks, rmse %7.3f, %2d iterations, %.1f ms (select %.1f, brightness %.1f, build "
+                  "%.1f, evaluate %.1f, linear solve %.1f, rest of the solver %.1f)\n",
+                  l.level, l.residuals, l.rmse, l.iterations, l.time_ms, l.select_ms, l.brightness_ms, l.build_ms,
+                  l.evaluate_ms, l.linear_solve_ms, l.solver_other_ms);
     std::printf("blocks per (keyframe camera, current camera):\n");
     for (int j = 0; j < r.pair_residuals.rows(); ++j) {
       std::printf(" ");

@@ -136,6 +136,24 @@ TEST(TrackingProblem, ConvergesFromPerturbedGroundTruth) {
   EXPECT_GE(converged, 0.95 * trials);
 }
 
+TEST(TrackingProblem, LevelTimesSplitIntoTheirPhases) {
+  const Sequence& seq = Campus();
+  Tracker tracker(seq.reader->rig(), TrackingOptions{});
+  tracker.SetKeyframe(seq.pyramids[2], seq.points[2]);
+  const TrackingResult r = tracker.Track(seq.pyramids[3], Eigen::Isometry3d::Identity());
+  ASSERT_TRUE(r.success) << r.failure;
+  for (const TrackingLevelStats& l : r.levels) {
+    const double phases =
+        l.select_ms + l.brightness_ms + l.build_ms + l.evaluate_ms + l.linear_solve_ms + l.solver_other_ms;
+    for (double ms : {l.select_ms, l.brightness_ms, l.build_ms, l.evaluate_ms, l.linear_solve_ms})
+      EXPECT_GE(ms, 0.0) << "level " << l.level;
+    EXPECT_GT(l.evaluate_ms, 0.0) << "level " << l.level;
+    EXPECT_GT(l.select_ms, 0.0) << "level " << l.level;
+    EXPECT_LE(phases, l.time_ms + 1e-6) << "level " << l.level;
+    EXPECT_GT(phases, 0.5 * l.time_ms) << "level " << l.level;  // the statistics are the smaller part
+  }
+}
+
 TEST(TrackingProblem, EveryLossWorks) {
   const Sequence& seq = Campus();
   const Eigen::Isometry3d truth = seq.GroundTruth(2, 3);
