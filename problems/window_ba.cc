@@ -244,7 +244,7 @@ WindowBAStats WindowBA::Optimize() {
       // formed far faster than the dense ones of the whole 6n window.
       solver_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
       solver_options.max_num_iterations = options_.iterations_per_level;
-      solver_options.num_threads = 1;
+      solver_options.num_threads = options_.num_threads;
       solver_options.logging_type = ceres::SILENT;
       solver_options.function_tolerance = 1e-6;
       ceres::Solver::Summary summary;

@@ -52,6 +52,10 @@ struct WindowBAOptions {
   // Gauss-Newton system (factors/square_root_batch.h): the same cost,
   // gradient and steps. false: one Ceres block per observation.
   bool square_root_batch = true;
+  // Threads Ceres evaluates the window's residual blocks on. 1 repeats bit for
+  // bit; more sum the cost in an order that depends on timing, so runs may
+  // part in the last digits and then further.
+  int num_threads = 1;
 };
 
 struct WindowBAStats {

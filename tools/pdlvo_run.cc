@@ -36,6 +36,8 @@ DEFINE_bool(cross_view, true, "Track with all keyframe-camera x current-camera p
 DEFINE_int32(start_frame, 0, "First frame (0-based position among the dataset's frames).");
 DEFINE_int32(max_frames, -1, "At most this many frames (default: all).");
 DEFINE_bool(ba, true, "Refine the keyframe window by bundle adjustment.");
+DEFINE_int32(num_threads, 1, "Threads for the window bundle adjustment's evaluations (overrides ba.num_threads of\n"
+                             "--config). 1 repeats a run bit for bit; more may part in the last digits.");
 DEFINE_double(good_rmse_factor, 1.3, "Accept the first initial guess that tracks with an RMSE of at most this\n"
                                      "factor x the previous frame's; otherwise try the others, keep the lowest RMSE.");
 
@@ -101,6 +103,11 @@ pdlvo::OdometryOptions EffectiveOptions(const pdlvo::Rig& rig) {
     CheckCameras(options.tracking.cameras, rig, "--cameras");
   }
   if (FlagWasGiven("cross_view")) options.tracking.cross_view = FLAGS_cross_view;
+  if (FlagWasGiven("num_threads")) {
+    if (FLAGS_num_threads < 1 || FLAGS_num_threads > 64)
+      throw pdlvo::InputError("--num_threads must be between 1 and 64, not " + std::to_string(FLAGS_num_threads));
+    options.ba.num_threads = FLAGS_num_threads;
+  }
   if (FlagWasGiven("ba")) options.run_ba = FLAGS_ba;
   if (FlagWasGiven("good_rmse_factor")) {
     if (!(FLAGS_good_rmse_factor > 0.0) || !std::isfinite(FLAGS_good_rmse_factor))

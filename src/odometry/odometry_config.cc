@@ -68,6 +68,7 @@ void ReadBA(StrictYamlMap& map, WindowBAOptions* o) {
       map.GetDoubleInRange("relative_eigenvalue_threshold", o->relative_eigenvalue_threshold, 0.0, 1.0);
   o->marginalize_min_overlap = map.GetDoubleInRange("marginalize_min_overlap", o->marginalize_min_overlap, 0.0, 1.0);
   o->square_root_batch = map.GetBool("square_root_batch", o->square_root_batch);
+  o->num_threads = map.GetIntInRange("num_threads", o->num_threads, 1, 64);
 }
 
 void ReadProjection(StrictYamlMap& map, ProjectionOptions* o) {
@@ -152,6 +153,7 @@ void WriteBA(const WindowBAOptions& o, YAML::Emitter& out) {
   Put(out, "relative_eigenvalue_threshold", o.relative_eigenvalue_threshold);
   Put(out, "marginalize_min_overlap", o.marginalize_min_overlap);
   PutBool(out, "square_root_batch", o.square_root_batch);
+  Put(out, "num_threads", o.num_threads);
   out << YAML::EndMap;
 }
 

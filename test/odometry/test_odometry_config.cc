@@ -59,6 +59,7 @@ TEST(OdometryConfig, WriteThenReadGivesIdenticalOptions) {
   options.tracking.loss_scale = 0.1;  // not exact in binary: must still read back bit for bit
   options.tracking.single_selection_below = 3;
   options.tracking.function_tolerance = 3e-4;
+  options.ba.num_threads = 2;
   options.ba.relative_eigenvalue_threshold = 1.0 / 3.0;
   options.projection.max_depth_m = 61.25;
   options.selection.target_total = 1234;
@@ -73,6 +74,7 @@ TEST(OdometryConfig, WriteThenReadGivesIdenticalOptions) {
   EXPECT_EQ(read.tracking.loss_scale, 0.1);
   EXPECT_EQ(read.tracking.single_selection_below, 3);
   EXPECT_EQ(read.tracking.function_tolerance, 3e-4);
+  EXPECT_EQ(read.ba.num_threads, 2);
   EXPECT_EQ(read.ba.relative_eigenvalue_threshold, 1.0 / 3.0);
   EXPECT_EQ(read.projection.max_depth_m, 61.25);
   EXPECT_EQ(read.selection.target_total, 1234);

@@ -165,6 +165,24 @@ TEST(PdlvoRun, FlagsGivenOverrideTheConfig) {
   EXPECT_EQ(used.good_rmse_factor, 2.0);  // not given: the file's
 }
 
+TEST(PdlvoRun, OneThreadRepeatsBitForBitAndMoreThreadsTrackAsWell) {
+  TempDir dir;
+  const std::string frames = "--sequence=" + Sequence() + " --max_frames=8";
+  ASSERT_EQ(RunTool(dir, frames + " --num_threads=1").exit_code, 0);
+  const std::string first = ReadText(dir.File("o/trajectory.tum"));
+  ASSERT_EQ(RunTool(dir, frames + " --num_threads=1").exit_code, 0);
+  EXPECT_EQ(ReadText(dir.File("o/trajectory.tum")), first);
+  const RunResult two = RunTool(dir, frames + " --num_threads=2");
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  EXPECT_EQ(ReadOdometryConfig(dir.File("o/config_effective.yaml")).ba.num_threads, 2);
+  const auto metrics = ParseFlatJson(ReadText(dir.File("o/metrics.json")));
+  EXPECT_EQ(metrics.at("tracked_frames"), "8");
+  EXPECT_LT(std::stod(metrics.at("ate_rmse_m")), 0.05);
+  const RunResult bad = RunTool(dir, frames + " --num_threads=0");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.err.find("--num_threads"), std::string::npos) << bad.err;
+}
+
 TEST(PdlvoRun, BadConfigsAreOneLineErrorsNamingFileAndKey) {
   TempDir dir;
   const struct {
