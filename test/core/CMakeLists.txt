@@ -3,6 +3,7 @@ pdlvo_add_gtest(test_pose_manifold SOURCES test_pose_manifold.cc LIBS pdlvo_core
 pdlvo_add_gtest(test_pinhole_camera SOURCES test_pinhole_camera.cc LIBS pdlvo_core)
 pdlvo_add_gtest(test_rig SOURCES test_rig.cc LIBS pdlvo_core)
 pdlvo_add_gtest(test_image SOURCES test_image.cc LIBS pdlvo_core)
+pdlvo_add_gtest(test_median SOURCES test_median.cc LIBS pdlvo_core)
 pdlvo_add_gtest(test_sequence SOURCES test_sequence.cc LIBS pdlvo_core)
 pdlvo_add_gtest(test_open_dataset SOURCES test_open_dataset.cc LIBS pdlvo_core)
 pdlvo_add_gtest(test_kitti_raw_reader SOURCES test_kitti_raw_reader.cc LIBS pdlvo_core)

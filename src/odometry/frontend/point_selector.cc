@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "core/image_sampler.h"
+#include "core/median.h"
 
 namespace pdlvo {
 namespace {
@@ -13,15 +14,14 @@ namespace {
 cv::Mat1f BlockMedians(const ImageF& magnitude, int block_size) {
   const int bw = (magnitude.cols + block_size - 1) / block_size, bh = (magnitude.rows + block_size - 1) / block_size;
   cv::Mat1f medians(bh, bw);
-  std::vector<float> values;
+  std::vector<float> values, scratch;
   for (int by = 0; by < bh; ++by) {
     for (int bx = 0; bx < bw; ++bx) {
       values.clear();
       for (int y = by * block_size; y < std::min(magnitude.rows, (by + 1) * block_size); ++y)
         for (int x = bx * block_size; x < std::min(magnitude.cols, (bx + 1) * block_size); ++x)
           values.push_back(magnitude(y, x));
-      std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
-      medians(by, bx) = values[values.size() / 2];
+      medians(by, bx) = MedianOfNonNegative(values, &scratch);
     }
   }
   return medians;
