@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "odometry/frontend/pixel_buckets.h"
+
 namespace pdlvo {
 
 LidarScan DeskewScan(const LidarScan& scan, const Vector6d& twist_lidar) {
@@ -43,19 +45,16 @@ std::vector<std::vector<LidarProjection>> ProjectScan(const LidarScan& scan, con
     // Occlusion: nearest depth in a window, from a coarse grid of buckets.
     const double r = options.occlusion_radius_px;
     const int cell = std::max(1, static_cast<int>(std::ceil(r)));
-    const int gw = K.width / cell + 1, gh = K.height / cell + 1;
-    std::vector<std::vector<int>> buckets(static_cast<std::size_t>(gw) * gh);
-    for (int k = 0; k < static_cast<int>(candidates.size()); ++k) {
-      const auto& c_k = candidates[k];
-      buckets[static_cast<int>(c_k.pixel.y() / cell) * gw + static_cast<int>(c_k.pixel.x() / cell)].push_back(k);
-    }
+    const PixelBuckets buckets(K.width, K.height, cell, static_cast<int>(candidates.size()),
+                               [&candidates](int k) { return candidates[k].pixel; });
+    const int gw = buckets.grid_width(), gh = buckets.grid_height();
     for (const LidarProjection& p : candidates) {
-      const int bx = static_cast<int>(p.pixel.x() / cell), by = static_cast<int>(p.pixel.y() / cell);
+      const int bx = buckets.CellX(p.pixel.x()), by = buckets.CellY(p.pixel.y());
       bool hidden = false;
       for (int y = std::max(0, by - 1); y <= std::min(gh - 1, by + 1) && !hidden; ++y) {
         for (int x = std::max(0, bx - 1); x <= std::min(gw - 1, bx + 1) && !hidden; ++x) {
-          for (int k : buckets[y * gw + x]) {
-            const LidarProjection& o = candidates[k];
+          for (const int* k = buckets.begin(x, y); k != buckets.end(x, y); ++k) {
+            const LidarProjection& o = candidates[*k];
             if (o.depth < p.depth * (1.0 - options.occlusion_ratio) && (o.pixel - p.pixel).squaredNorm() <= r * r) {
               hidden = true;
               break;

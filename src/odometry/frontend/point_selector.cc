@@ -6,6 +6,7 @@
 
 #include "core/image_sampler.h"
 #include "core/median.h"
+#include "odometry/frontend/pixel_buckets.h"
 
 namespace pdlvo {
 namespace {
@@ -42,19 +43,20 @@ std::vector<Candidate> FindCandidates(const ImageF& image, const std::vector<Lid
   ComputeGradients(image, &gx, &gy);
   ImageF magnitude(image.rows, image.cols);
   for (int y = 0; y < image.rows; ++y)
-    for (int x = 0; x < image.cols; ++x) magnitude(y, x) = std::hypot(gx(y, x), gy(y, x));
+    for (int x = 0; x < image.cols; ++x) {
+      // As glibc's hypotf: in double, where the squares of floats are exact.
+      const double dx = gx(y, x), dy = gy(y, x);
+      magnitude(y, x) = static_cast<float>(std::sqrt(dx * dx + dy * dy));
+    }
   const cv::Mat1f medians = BlockMedians(magnitude, options.block_size);
   const ImageSampler sample_gradient(magnitude);
 
   // Buckets of projections for the neighbourhood test.
   const double r = options.neighbour_radius_px;
   const int cell = std::max(1, static_cast<int>(std::ceil(r)));
-  const int gw = image.cols / cell + 1, gh = image.rows / cell + 1;
-  std::vector<std::vector<int>> buckets(static_cast<std::size_t>(gw) * gh);
-  for (int k = 0; k < static_cast<int>(projections.size()); ++k) {
-    const Eigen::Vector2d& p = projections[k].pixel;
-    buckets[static_cast<int>(p.y() / cell) * gw + static_cast<int>(p.x() / cell)].push_back(k);
-  }
+  const PixelBuckets buckets(image.cols, image.rows, cell, static_cast<int>(projections.size()),
+                             [&projections](int k) { return projections[k].pixel; });
+  const int gw = buckets.grid_width(), gh = buckets.grid_height();
   const int b = options.border_px;
   for (int k = 0; k < static_cast<int>(projections.size()); ++k) {
     const LidarProjection& p = projections[k];
@@ -71,10 +73,11 @@ std::vector<Candidate> FindCandidates(const ImageF& image, const std::vector<Lid
     if (saturated) continue;
     double lo = p.depth, hi = p.depth;
     int neighbours = 0;
-    const int bx = static_cast<int>(u / cell), by = static_cast<int>(v / cell);
+    const int bx = buckets.CellX(u), by = buckets.CellY(v);
     for (int y = std::max(0, by - 1); y <= std::min(gh - 1, by + 1); ++y) {
       for (int x = std::max(0, bx - 1); x <= std::min(gw - 1, bx + 1); ++x) {
-        for (int j : buckets[y * gw + x]) {
+        for (const int* jp = buckets.begin(x, y); jp != buckets.end(x, y); ++jp) {
+          const int j = *jp;
           if (j == k || (projections[j].pixel - p.pixel).squaredNorm() > r * r) continue;
           ++neighbours;
           lo = std::min(lo, projections[j].depth);
