@@ -13,9 +13,12 @@ longest=$(printf '%s\n' "${lengths[@]}" | sort -n | tail -1)
 work="${PDLVO_BENCH_DIR:-/tmp/pdlvo_memory}"
 seq="$work/seq_campus_day_${longest}_${scale}"
 mkdir -p "$work"
-if [ ! -f "$seq/meta.yaml" ]; then
+if [ ! -d "$seq" ]; then
+  # Rendered aside and moved in whole: an interrupted render is never taken for the cache.
   echo "rendering $longest frames of campus_day at scale $scale into $seq" >&2
-  ./build/bin/pdlvo_synth --scenario=data/scenarios/campus_day.yaml --out="$seq" --frames="$longest" --scale="$scale" >&2
+  rm -rf "$seq.partial"
+  ./build/bin/pdlvo_synth --scenario=data/scenarios/campus_day.yaml --out="$seq.partial" --frames="$longest" --scale="$scale" >&2
+  mv "$seq.partial" "$seq"
 fi
 printf '| frames | peak RSS (MB) | wall ms/frame | frame_ms_mean | tracked | keyframes | ATE %% |\n|---|---|---|---|---|---|---|\n'
 for n in "${lengths[@]}"; do

@@ -17,8 +17,11 @@ echo "|---|---|---|---|---|---|---|---|"
 for scenario in data/scenarios/*.yaml; do
   name=$(basename "$scenario" .yaml)
   seq="$work/seq_${name}_${frames}_${scale}"
-  if [[ ! -f "$seq/meta.yaml" ]]; then
-    ./build/bin/pdlvo_synth --scenario="$scenario" --out="$seq" --frames="$frames" --scale="$scale" > /dev/null 2>&1
+  if [[ ! -d "$seq" ]]; then
+    # Rendered aside and moved in whole: an interrupted render is never taken for the cache.
+    rm -rf "$seq.partial"
+    ./build/bin/pdlvo_synth --scenario="$scenario" --out="$seq.partial" --frames="$frames" --scale="$scale" > /dev/null 2>&1
+    mv "$seq.partial" "$seq"
   fi
   ./build/bin/pdlvo_run --sequence="$seq" --out="$work/$name/ours" > /dev/null 2>&1 || true
   ./build/bin/pdlvo_run --sequence="$seq" --out="$work/$name/nocfdv" --cross_view=false > /dev/null 2>&1 || true

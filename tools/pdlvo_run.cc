@@ -69,8 +69,13 @@ std::string DefaultSequence(const std::string& out) {
     std::fprintf(stderr, "\r  rendering frame %d/%d", done, total);
     if (done == total) std::fprintf(stderr, "\n");
   };
+  // Rendered aside and moved in whole, so that an interrupted render is never
+  // taken for the cached sequence.
+  const std::string partial = dir + ".partial";
+  fs::remove_all(partial);
+  pdlvo::synthetic::SynthesizeSequence(pdlvo::synthetic::ReadScenarioYaml(scenario), partial, options);
   fs::remove_all(dir);
-  pdlvo::synthetic::SynthesizeSequence(pdlvo::synthetic::ReadScenarioYaml(scenario), dir, options);
+  fs::rename(partial, dir);
   return dir;
 }
 

@@ -119,6 +119,27 @@ TEST(PdlvoRun, WritesEveryOutput) {
   EXPECT_NO_THROW(ReadOdometryConfig(dir.File("o/config_effective.yaml")));
 }
 
+TEST(PdlvoRun, WithoutASequenceRendersTheBuiltInDefaultOnceAndRunsIt) {
+  TempDir dir;
+  // What an interrupted first render leaves behind must not pass for the cache.
+  std::filesystem::create_directories(dir.File("o/default_sequence.partial/cam0"));
+  dir.Write("o/default_sequence.partial/meta.yaml", "scenario: campus_day\n");
+  const RunResult first = RunTool(dir, "");
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  EXPECT_NE(first.err.find("rendering the built-in campus_day sequence"), std::string::npos) << first.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.File("o/default_sequence.partial")));
+  auto metrics = ParseFlatJson(ReadText(dir.File("o/metrics.json")));
+  EXPECT_EQ(metrics.at("frames"), "60");
+  EXPECT_EQ(metrics.at("tracked_frames"), "60");
+  EXPECT_LT(std::stod(metrics.at("ate_rmse_m")), 0.05);
+  // The second run takes the cached sequence.
+  const RunResult second = RunTool(dir, "--max_frames=5");
+  ASSERT_EQ(second.exit_code, 0) << second.err;
+  EXPECT_EQ(second.err.find("rendering"), std::string::npos) << second.err;
+  metrics = ParseFlatJson(ReadText(dir.File("o/metrics.json")));
+  EXPECT_EQ(metrics.at("frames"), "5");
+}
+
 TEST(PdlvoRun, EffectiveConfigReproducesTheRun) {
   TempDir dir;
   dir.Write("config.yaml",
