@@ -23,6 +23,8 @@ for scenario in data/scenarios/*.yaml; do
     ./build/bin/pdlvo_synth --scenario="$scenario" --out="$seq.partial" --frames="$frames" --scale="$scale" > /dev/null 2>&1
     mv "$seq.partial" "$seq"
   fi
+  # A run that fails shows as "failed", never as the figures of an earlier run.
+  rm -rf "$work/$name/ours" "$work/$name/nocfdv" "$work/$name/mono"
   ./build/bin/pdlvo_run --sequence="$seq" --out="$work/$name/ours" > /dev/null 2>&1 || true
   ./build/bin/pdlvo_run --sequence="$seq" --out="$work/$name/nocfdv" --cross_view=false > /dev/null 2>&1 || true
   ./build/bin/pdlvo_run --sequence="$seq" --out="$work/$name/mono" --cameras=$front > /dev/null 2>&1 || true
