@@ -128,6 +128,42 @@ TEST(SquareRootBatch, BASystemEqualsOneBlockPerObservationAlsoWithAConstantBlock
   }
 }
 
+// The batch keeps the system it formed last: asked at a new point, it must
+// form the system there, and a lookup at the same point must give what a
+// fresh batch gives.
+TEST(SquareRootBatch, KeptSystemServesOnlyTheSamePoint) {
+  const TestScene scene;
+  std::mt19937 rng(6);
+  const Eigen::Isometry3d T = RandomMotion(rng);
+  const auto observations = Observations(rng, scene, T, 20);
+  const std::vector<TrackingResidual<8>> members(observations.begin(), observations.end());
+  const auto loss = MakeLoss("huber", 9.0, 8);
+  const auto x1 = PoseToVector(T * SE3Exp((Vector6d() << 0.01, 0, 0, 0, 0.002, 0).finished()));
+  const auto x2 = PoseToVector(T * SE3Exp((Vector6d() << -0.02, 0.01, 0, 0.003, 0, 0).finished()));
+  constexpr int kRows = 7;  // 6 + 1
+  const auto evaluate = [](const ceres::CostFunction& f, const Eigen::Matrix<double, 7, 1>& x, bool jacobian) {
+    const double* parameters[1] = {x.data()};
+    Eigen::Matrix<double, kRows, 1> r;
+    Eigen::Matrix<double, kRows, 7, Eigen::RowMajor> J;
+    double* jacobians[1] = {J.data()};
+    EXPECT_TRUE(f.Evaluate(parameters, r.data(), jacobian ? jacobians : nullptr));
+    return std::make_pair(r, J);
+  };
+  const SquareRootBatch<TrackingResidual<8>> kept(members, loss.get());
+  const SquareRootBatch<TrackingResidual<8>> fresh1(members, loss.get()), fresh2(members, loss.get());
+  const double cost1 = evaluate(kept, x1, false).first.squaredNorm();
+  EXPECT_EQ(cost1, evaluate(fresh1, x1, false).first.squaredNorm());
+  // Now the Jacobian at another point: not the system of x1.
+  const auto at2 = evaluate(kept, x2, true), expected2 = evaluate(fresh2, x2, true);
+  EXPECT_EQ(at2.first, expected2.first);
+  EXPECT_EQ(at2.second, expected2.second);
+  EXPECT_NE(at2.first.squaredNorm(), cost1);
+  // And the cost at x2, from the kept system, is the norm of that residual
+  // (to rounding: the Jacobian form splits it over 7 entries).
+  const double cost2 = expected2.first.squaredNorm();
+  EXPECT_NEAR(evaluate(kept, x2, false).first.squaredNorm(), cost2, 1e-12 * cost2);
+}
+
 // Without a loss the system is the plain least-squares one.
 TEST(SquareRootBatch, WithoutLossIsPlainLeastSquares) {
   const TestScene scene;
