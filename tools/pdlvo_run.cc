@@ -202,7 +202,8 @@ int main(int argc, char** argv) {
     std::FILE* timing = std::fopen(timing_path.c_str(), "w");
     if (timing == nullptr) throw pdlvo::FileError(timing_path, "cannot open for writing");
     std::fprintf(timing, "index,timestamp,tracked,keyframe,track_ms,frontend_ms,ba_ms,frame_ms,rmse,inlier_fraction,guess,"
-                         "explained_variance,missing_cameras,dark_cameras,scan_points,read_ms\n");
+                         "explained_variance,missing_cameras,dark_cameras,scan_points,read_ms,flow_t,flow_rt,visible_fraction,"
+                         "log_brightness\n");
     const std::optional<pdlvo::Trajectory>& ground_truth = reader.ground_truth();
     pdlvo::Trajectory estimate;
     std::vector<double> track_ms, ba_ms, frame_ms, read_ms;
@@ -237,11 +238,12 @@ int main(int argc, char** argv) {
       if (r.ba_ms > 0) ba_ms.push_back(r.ba_ms);
       tracked += r.tracked;
       write_keyframes(odometry.TakeFinishedKeyframes());
-      std::fprintf(timing, "%d,%.9f,%d,%d,%.3f,%.3f,%.3f,%.3f,%.4f,%.4f,%d,%.4f,%s,%s,%zu,%.3f\n", r.index,
+      std::fprintf(timing, "%d,%.9f,%d,%d,%.3f,%.3f,%.3f,%.3f,%.4f,%.4f,%d,%.4f,%s,%s,%zu,%.3f,%.5f,%.5f,%.4f,%.4f\n", r.index,
                    r.timestamp, r.tracked ? 1 : 0, r.keyframe ? 1 : 0, r.track_ms, r.frontend_ms, r.ba_ms,
                    frame_ms.back(), r.tracking.rmse, r.tracking.inlier_fraction, r.tracking.guess,
                    r.tracking.explained_variance, MissingCameras(frame).c_str(), CameraList(r.dark_cameras).c_str(),
-                   frame.scan.size(), read_ms.back());
+                   frame.scan.size(), read_ms.back(), r.cues.flow_t, r.cues.flow_rt, r.cues.visible_fraction,
+                   r.cues.log_brightness);
       std::fflush(timing);
       const pdlvo::StampedPose pose{r.timestamp, r.T_w_b};
       trajectory_writer.Append(pose);

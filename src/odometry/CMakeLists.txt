@@ -2,6 +2,7 @@ add_library(pdlvo_odometry
   frontend/lidar_projection.cc
   frontend/point_selector.cc
   frontend/depth_evaluation.cc
+  keyframe_decision.cc
   odometry.cc
   odometry_config.cc
   keyframe_map.cc

@@ -13,8 +13,6 @@ double Millis(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since).count();
 }
 
-double AngleDeg(const Eigen::Isometry3d& T) { return SO3Log(Eigen::Matrix3d(T.linear())).norm() * 180.0 / M_PI; }
-
 // The points in the body frame, with the intensity of their host image.
 std::vector<KeyframePoint> BodyPoints(const std::vector<DepthPoint>& points, const std::vector<ImageF>& images,
                                       const Rig& rig) {
@@ -75,6 +73,7 @@ bool Odometry::MakeKeyframe(const Frame& frame, const std::vector<ImagePyramid>&
     result->ba_ms = Millis(ba_start);
   }
   tracker_.SetKeyframe(pyramids, points);
+  keyframe_points_ = points;
   keyframe_id_ = frame.index;
   T_w_kf_ = pose;
   T_cur_kf_last_ = Eigen::Isometry3d::Identity();
@@ -124,10 +123,10 @@ FrameResult Odometry::Process(const Frame& frame) {
     velocity_ = velocity;
     return result;
   }
-  const bool far = T_cur_kf.translation().norm() > options_.keyframe_translation_m ||
-                   AngleDeg(T_cur_kf) > options_.keyframe_rotation_deg;
-  const bool weak = result.tracking.inlier_fraction < options_.keyframe_inlier_fraction;
-  if (far || weak || frames_since_keyframe_ >= options_.max_keyframe_gap) {
+  result.cues = MeasureKeyframeCues(rig_, keyframe_points_, T_cur_kf, options_.tracking.cross_view,
+                                    options_.tracking.cameras, result.tracking.brightness,
+                                    result.tracking.pair_residuals);
+  if (NeedsKeyframe(result.cues, result.tracking.inlier_fraction, frames_since_keyframe_, options_.keyframe)) {
     const Eigen::Isometry3d velocity = velocity_;
     MakeKeyframe(frame, pyramids, T_w_b, false, &result);
     velocity_ = velocity;

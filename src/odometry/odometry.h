@@ -12,6 +12,7 @@
 #include "core/image_pyramid.h"
 #include "core/rig.h"
 #include "odometry/frontend/lidar_projection.h"
+#include "odometry/keyframe_decision.h"
 #include "odometry/frontend/point_selector.h"
 #include "problems/tracking_problem.h"
 #include "problems/window_ba.h"
@@ -27,12 +28,7 @@ struct OdometryOptions {
   PyramidOptions pyramid;
   int window_size = 6;
   bool run_ba = true;
-  // A new keyframe when the motion since the last one exceeds these, the
-  // tracking inliers drop below the fraction, or after max_keyframe_gap frames.
-  double keyframe_translation_m = 1.0;
-  double keyframe_rotation_deg = 15.0;
-  double keyframe_inlier_fraction = 0.8;
-  int max_keyframe_gap = 8;
+  KeyframeCriteria keyframe;
   // A frame becomes a keyframe only with at least this many points with depth
   // (an empty scan, all cameras dark): otherwise the newest keyframe stays and
   // the next frame tries again.
@@ -70,6 +66,7 @@ struct FrameResult {
   int keyframe_points = -1;  // points with depth a keyframe attempt found (-1: none tried)
   std::vector<int> dark_cameras;  // left out: mean intensity below min_image_mean
   TrackingResult tracking;
+  KeyframeCues cues;  // of the tracked pose against the newest keyframe before this frame
   double track_ms = 0.0, frontend_ms = 0.0, ba_ms = 0.0;
 };
 
@@ -120,6 +117,7 @@ class Odometry {
   Eigen::Isometry3d T_w_kf_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d T_cur_kf_last_ = Eigen::Isometry3d::Identity();  // of the previous frame
   Eigen::Isometry3d velocity_ = Eigen::Isometry3d::Identity();       // T_cur_prev of the previous step
+  std::vector<DepthPoint> keyframe_points_;  // the newest keyframe's, for its cues
   int frames_since_keyframe_ = 0;
   double last_rmse_ = 0.0;  // of the previous successful track
   std::vector<Keyframe> keyframes_;

@@ -97,6 +97,15 @@ void ReadPyramid(StrictYamlMap& map, PyramidOptions* o) {
   o->min_side = map.GetIntInRange("min_side", o->min_side, 8, kIntMax);
 }
 
+void ReadKeyframe(StrictYamlMap& map, KeyframeCriteria* o) {
+  o->flow_t_weight = map.GetDoubleInRange("flow_t_weight", o->flow_t_weight, 0.0, kInf);
+  o->flow_rt_weight = map.GetDoubleInRange("flow_rt_weight", o->flow_rt_weight, 0.0, kInf);
+  o->brightness_weight = map.GetDoubleInRange("brightness_weight", o->brightness_weight, 0.0, kInf);
+  o->min_visible_fraction = map.GetDoubleInRange("min_visible_fraction", o->min_visible_fraction, 0.0, 1.0);
+  o->min_inlier_fraction = map.GetDoubleInRange("min_inlier_fraction", o->min_inlier_fraction, 0.0, 1.0);
+  o->max_gap = map.GetIntInRange("max_gap", o->max_gap, 1, kIntMax);
+}
+
 // Reads section `key` of `map` with `read`, when it is there.
 template <typename Options, typename Reader>
 void ReadSection(StrictYamlMap& map, const std::string& key, Reader read, Options* options) {
@@ -186,6 +195,17 @@ void WritePyramid(const PyramidOptions& o, YAML::Emitter& out) {
   out << YAML::EndMap;
 }
 
+void WriteKeyframe(const KeyframeCriteria& o, YAML::Emitter& out) {
+  out << YAML::Key << "keyframe" << YAML::Value << YAML::BeginMap;
+  Put(out, "flow_t_weight", o.flow_t_weight);
+  Put(out, "flow_rt_weight", o.flow_rt_weight);
+  Put(out, "brightness_weight", o.brightness_weight);
+  Put(out, "min_visible_fraction", o.min_visible_fraction);
+  Put(out, "min_inlier_fraction", o.min_inlier_fraction);
+  Put(out, "max_gap", o.max_gap);
+  out << YAML::EndMap;
+}
+
 }  // namespace
 
 OdometryOptions ReadOdometryConfig(const std::string& path) {
@@ -203,10 +223,7 @@ OdometryOptions ParseOdometryConfig(const std::string& text, const std::string& 
   o.ba_points_per_keyframe = map.GetIntInRange("ba_points_per_keyframe", o.ba_points_per_keyframe, 1, kIntMax);
   o.window_size = map.GetIntInRange("window_size", o.window_size, 2, kIntMax);
   o.run_ba = map.GetBool("run_ba", o.run_ba);
-  o.keyframe_translation_m = map.GetPositiveDouble("keyframe_translation_m", o.keyframe_translation_m);
-  o.keyframe_rotation_deg = map.GetPositiveDouble("keyframe_rotation_deg", o.keyframe_rotation_deg);
-  o.keyframe_inlier_fraction = map.GetDoubleInRange("keyframe_inlier_fraction", o.keyframe_inlier_fraction, 0.0, 1.0);
-  o.max_keyframe_gap = map.GetIntInRange("max_keyframe_gap", o.max_keyframe_gap, 1, kIntMax);
+  ReadSection(map, "keyframe", ReadKeyframe, &o.keyframe);
   o.min_keyframe_points = map.GetIntInRange("min_keyframe_points", o.min_keyframe_points, 1, kIntMax);
   o.min_image_mean = map.GetDoubleInRange("min_image_mean", o.min_image_mean, 0.0, 255.0);
   o.good_rmse = map.GetPositiveDouble("good_rmse", o.good_rmse);
@@ -227,10 +244,7 @@ void WriteOdometryConfig(const OdometryOptions& o, const std::string& path, cons
   WritePyramid(o.pyramid, out);
   Put(out, "window_size", o.window_size);
   PutBool(out, "run_ba", o.run_ba);
-  Put(out, "keyframe_translation_m", o.keyframe_translation_m);
-  Put(out, "keyframe_rotation_deg", o.keyframe_rotation_deg);
-  Put(out, "keyframe_inlier_fraction", o.keyframe_inlier_fraction);
-  Put(out, "max_keyframe_gap", o.max_keyframe_gap);
+  WriteKeyframe(o.keyframe, out);
   Put(out, "min_keyframe_points", o.min_keyframe_points);
   Put(out, "min_image_mean", o.min_image_mean);
   Put(out, "good_rmse", o.good_rmse);

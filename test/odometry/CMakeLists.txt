@@ -6,3 +6,4 @@ pdlvo_add_gtest(test_keyframe_map SOURCES test_keyframe_map.cc LIBS pdlvo_odomet
 pdlvo_add_gtest(test_trajectory_evaluation SOURCES test_trajectory_evaluation.cc LIBS pdlvo_odometry)
 pdlvo_add_gtest(test_trajectory_plot SOURCES test_trajectory_plot.cc LIBS pdlvo_odometry)
 pdlvo_add_gtest(test_odometry_faults SOURCES test_odometry_faults.cc LIBS pdlvo_odometry pdlvo_synthetic)
+pdlvo_add_gtest(test_keyframe_decision SOURCES test_keyframe_decision.cc LIBS pdlvo_odometry)

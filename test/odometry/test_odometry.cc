@@ -25,12 +25,16 @@ struct Rendered {
                                   dir.File("seq"), options);
     reader = std::make_unique<SequenceReader>(dir.File("seq"));
   }
+  std::vector<FrameResult> Results(int frames, const OdometryOptions& options) const {
+    Odometry odometry(reader->rig(), options);
+    std::vector<FrameResult> results;
+    for (int i = 0; i < frames; ++i) results.push_back(odometry.Process(reader->ReadFrame(i)));
+    return results;
+  }
   Trajectory Run(int frames, int* tracked) const {
-    Odometry odometry(reader->rig(), OdometryOptions());
     Trajectory estimate;
     *tracked = 0;
-    for (int i = 0; i < frames; ++i) {
-      const FrameResult r = odometry.Process(reader->ReadFrame(i));
+    for (const FrameResult& r : Results(frames, OdometryOptions())) {
       *tracked += r.tracked;
       estimate.push_back({r.timestamp, r.T_w_b});
     }
@@ -58,6 +62,37 @@ TEST(Odometry, TracksCampusDayWithCentimetreAccuracy) {
   // 60 frames measured 1.5 cm (0.09%); LiDAR depth keeps the scale.
   EXPECT_LT(ape.stats.rmse, 0.03);
   EXPECT_LT(ape.rmse_percent, 0.5);
+}
+
+int CountKeyframes(const std::vector<FrameResult>& results) {
+  int keyframes = 0;
+  for (const FrameResult& r : results) keyframes += r.keyframe;
+  return keyframes;
+}
+
+TEST(Odometry, KeyframesComeExactlyWhenTheCriteriaSaySo) {
+  const Rendered& r = Campus();
+  const OdometryOptions options;
+  const std::vector<FrameResult> results = r.Results(20, options);
+  ASSERT_TRUE(results[0].keyframe);
+  int last_keyframe = 0, by_flow = 0;
+  for (std::size_t i = 1; i < results.size(); ++i) {
+    const FrameResult& f = results[i];
+    ASSERT_TRUE(f.tracked) << i;
+    const int gap = static_cast<int>(i) - last_keyframe;
+    EXPECT_EQ(f.keyframe, NeedsKeyframe(f.cues, f.tracking.inlier_fraction, gap, options.keyframe)) << i;
+    // The view drifts away from the keyframe's: the flow grows between keyframes.
+    if (gap > 1) {
+      EXPECT_GT(f.cues.flow_t, results[i - 1].cues.flow_t) << i;
+    }
+    by_flow += f.keyframe && KeyframeScore(f.cues, options.keyframe) > 1.0;
+    if (f.keyframe) last_keyframe = static_cast<int>(i);
+  }
+  EXPECT_GE(by_flow, 2);
+  // Weighing the flow more makes keyframes come sooner.
+  OdometryOptions eager = options;
+  eager.keyframe.flow_t_weight *= 2.0;
+  EXPECT_GT(CountKeyframes(r.Results(20, eager)), CountKeyframes(results));
 }
 
 TEST(Odometry, IsDeterministic) {

@@ -65,6 +65,8 @@ TEST(OdometryConfig, WriteThenReadGivesIdenticalOptions) {
   options.selection.target_total = 1234;
   options.pyramid.min_side = 30;
   options.window_size = 7;
+  options.keyframe.flow_t_weight = 1.0 / 7.0;
+  options.keyframe.max_gap = 3;
   options.good_rmse_factor = 1.0 + 1e-15;
   WriteOdometryConfig(options, dir.File("a.yaml"), "a comment\nof two lines");
   const OdometryOptions read = ReadOdometryConfig(dir.File("a.yaml"));
@@ -80,6 +82,8 @@ TEST(OdometryConfig, WriteThenReadGivesIdenticalOptions) {
   EXPECT_EQ(read.selection.target_total, 1234);
   EXPECT_EQ(read.pyramid.min_side, 30);
   EXPECT_EQ(read.window_size, 7);
+  EXPECT_EQ(read.keyframe.flow_t_weight, 1.0 / 7.0);
+  EXPECT_EQ(read.keyframe.max_gap, 3);
   EXPECT_EQ(read.good_rmse_factor, 1.0 + 1e-15);
   // Load -> write -> load -> write: the same text, so every written key survives.
   const std::string first = Written(read, dir);
@@ -160,6 +164,9 @@ TEST(OdometryConfig, ErrorsNameTheFileAndTheKey) {
       {"projection:\n  max_depth_m: 0.4\n", "'max_depth_m'"},
       {"window_size: 1\n", "'window_size'"},
       {"pyramid:\n  max_levels: 0\n", "'max_levels'"},
+      {"keyframe:\n  max_gap: 0\n", "'max_gap'"},
+      {"keyframe:\n  min_visible_fraction: 2\n", "'min_visible_fraction'"},
+      {"keyframe_translation_m: 1\n", "'keyframe_translation_m'"},  // the metric rule is gone
   };
   for (const auto& c : cases) {
     const std::string error = ReadError(dir, c.yaml);

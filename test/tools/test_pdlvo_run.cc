@@ -211,7 +211,7 @@ TEST(PdlvoRun, BadConfigsAreOneLineErrorsNamingFileAndKey) {
   } cases[] = {
       {"tracking:\n  cross_veiw: false\n", "'cross_veiw'"},
       {"tracking:\n  cameras: [7]\n", "'cameras'"},  // the rig has 5
-      {"keyframe_rotation_deg: -3\n", "'keyframe_rotation_deg'"},
+      {"keyframe:\n  flow_t_weight: -3\n", "'flow_t_weight'"},
   };
   for (const auto& c : cases) {
     dir.Write("bad.yaml", c.yaml);

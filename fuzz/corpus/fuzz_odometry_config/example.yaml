@@ -8,4 +8,5 @@ selection:
 ba_points_per_keyframe: 150
 window_size: 7
 run_ba: true
-keyframe_inlier_fraction: 0.8
+keyframe:
+  min_inlier_fraction: 0.8
