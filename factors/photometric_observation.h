@@ -8,7 +8,11 @@
 //   p_cl = T_cl_b p_bf,  u' = pi_l(p_cl),
 //   r_m = I_l(u' + o_m) - (a I_j(u + o_m) + b),   m = 1..N,
 // with o_m the pattern offsets in pixels of the pyramid level in use (the
-// pattern is applied around the projected centre, as DSO does).
+// pattern is applied around the projected centre, as DSO does). Where the
+// host and target views differ much (another camera of the rig), the
+// pattern can be warped: o_m in the target becomes A o_m, A = d u' / d u the
+// local map of the host image into the target image of a patch at the
+// host depth (PatternWarp), fixed while the problem is solved.
 //
 // Leaving the image must not lower the cost: when p_cl is behind the camera
 // (z < kMinDepth), or any pattern pixel falls outside the target image or its
@@ -74,6 +78,10 @@ struct PhotometricObservation {
   const cv::Mat1b* target_mask = nullptr;      // optional, same size as the image
 
   Pattern<N> offsets{};
+  // With `warped`, the pattern's pixels in the target are target_offsets
+  // (A o_m); otherwise o_m.
+  Eigen::Matrix<double, 2, N> target_offsets = Eigen::Matrix<double, 2, N>::Zero();
+  bool warped = false;
   double a = 1.0, b = 0.0;  // brightness: target ~ a * host + b
   std::array<double, N> frozen_outside{};
   bool has_frozen_outside = false;
@@ -81,6 +89,16 @@ struct PhotometricObservation {
   // The point in the host body frame, p_bk.
   Eigen::Vector3d HostPointInBody() const {
     return T_hostcam_body.inverse() * host_camera.Unproject(host_pixel, host_depth);
+  }
+
+  Eigen::Vector2d TargetOffset(int m) const {
+    if (warped) return target_offsets.col(m);
+    return offsets[m].template cast<double>();
+  }
+
+  void WarpPattern(const Eigen::Matrix2d& A) {
+    for (int m = 0; m < N; ++m) target_offsets.col(m) = A * offsets[m].template cast<double>();
+    warped = true;
   }
 
   // The residual of pattern pixel m when the point is outside (see above).
@@ -100,7 +118,8 @@ struct PhotometricObservation {
   // mask.
   bool PatternUsable(double u, double v) const {
     for (int m = 0; m < N; ++m) {
-      const double pu = u + offsets[m].x(), pv = v + offsets[m].y();
+      const Eigen::Vector2d o = TargetOffset(m);
+      const double pu = u + o.x(), pv = v + o.y();
       if (!target_image->InBounds(pu, pv)) return false;
       if (target_mask != nullptr) {
         const int x0 = std::min(static_cast<int>(pu), target_mask->cols - 2);
@@ -116,10 +135,13 @@ struct PhotometricObservation {
   // The target image and its derivatives at the pattern pixels around the
   // projection uv; false if the pattern is not usable there.
   bool SamplePattern(const Eigen::Vector2d& uv, double* values, double* du, double* dv) const {
-    if (target_mask == nullptr && target_image->EvaluateShifted(uv.x(), uv.y(), offsets, values, du, dv)) return true;
+    if (!warped && target_mask == nullptr && target_image->EvaluateShifted(uv.x(), uv.y(), offsets, values, du, dv))
+      return true;
     if (!PatternUsable(uv.x(), uv.y())) return false;
-    for (int m = 0; m < N; ++m)
-      target_image->Evaluate(uv.x() + offsets[m].x(), uv.y() + offsets[m].y(), &values[m], &du[m], &dv[m]);
+    for (int m = 0; m < N; ++m) {
+      const Eigen::Vector2d o = TargetOffset(m);
+      target_image->Evaluate(uv.x() + o.x(), uv.y() + o.y(), &values[m], &du[m], &dv[m]);
+    }
     return true;
   }
 
@@ -152,7 +174,8 @@ struct PhotometricObservation {
         return false;
       }
       for (int m = 0; m < N; ++m) {
-        const T sample = (*target_image)(uv.x() + T(offsets[m].x()), uv.y() + T(offsets[m].y()));
+        const Eigen::Vector2d o = TargetOffset(m);
+        const T sample = (*target_image)(uv.x() + T(o.x()), uv.y() + T(o.y()));
         residuals[m] = sample - T(a * host_intensities[m] + b);
       }
       return true;
@@ -191,5 +214,18 @@ struct PhotometricObservation {
     return true;
   }
 };
+
+// The local map A = d u' / d u of host pixels into the target image, for a
+// patch at constant host depth (p_c = depth K^-1 [u; 1]): A = d pi(p_t) / d p_t
+// R_target_host [depth / fx, 0; 0, depth / fy; 0, 0], with the host intrinsics
+// and the target point p_t (in the target camera) at the level in use.
+inline Eigen::Matrix2d PatternWarp(const PinholeCamera& host_at_level, double host_depth,
+                                   const Eigen::Matrix3d& R_targetcam_hostcam, const PinholeCamera& target_at_level,
+                                   const Eigen::Vector3d& p_targetcam) {
+  Eigen::Matrix<double, 3, 2> dp_du = Eigen::Matrix<double, 3, 2>::Zero();
+  dp_du(0, 0) = host_depth / host_at_level.fx;
+  dp_du(1, 1) = host_depth / host_at_level.fy;
+  return target_at_level.ProjectJacobian(p_targetcam) * R_targetcam_hostcam * dp_du;
+}
 
 }  // namespace pdlvo

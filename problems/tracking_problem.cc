@@ -39,6 +39,8 @@ Pattern<1> PatternOf<1>() {
 
 Tracker::Tracker(const Rig& rig, const TrackingOptions& options) : rig_(rig), options_(options) {
   CHECK(options.pattern_size == 8 || options.pattern_size == 1) << "pattern_size must be 8 or 1";
+  CHECK(options.pattern_warp == "none" || options.pattern_warp == "cross_view" || options.pattern_warp == "all")
+      << "pattern_warp must be none, cross_view or all, not " << options.pattern_warp;
   cameras_ = options.cameras;
   if (cameras_.empty()) {
     for (int c = 0; c < rig.num_cameras(); ++c) cameras_.push_back(c);
@@ -100,6 +102,8 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
     if (current[c].num_levels() > 0) levels = std::min(levels, current[c].num_levels());
   }
 
+  const bool warp_all = options_.pattern_warp == "all";
+  const bool warp_cross_view = options_.pattern_warp == "cross_view";
   for (int level = levels - 1; level >= 0; --level) {
     const auto level_start = std::chrono::steady_clock::now();
     TrackingLevelStats stats;
@@ -107,8 +111,10 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
     // Per target camera at this level: sampler and intrinsics.
     std::vector<ImageSampler> samplers(n);
     std::vector<PinholeCamera> intrinsics(n);
+    std::vector<PinholeCamera> host_intrinsics(n);
     std::vector<bool> available(n, false);
     for (int c : cameras_) {
+      host_intrinsics[c] = rig_.cameras[c].intrinsics.AtLevel(level);
       if (current[c].num_levels() <= level) continue;
       samplers[c] = ImageSampler(current[c].level(level));
       intrinsics[c] = rig_.cameras[c].intrinsics.AtLevel(level);
@@ -161,6 +167,11 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
           obs.host_pixel = hp.pixel;
           obs.host_depth = hp.depth;
           for (int m = 0; m < N; ++m) obs.host_intensities[m] = hp.intensities[level][m];
+          if (warp_all || (warp_cross_view && l != hp.camera)) {
+            const Eigen::Matrix3d R_cl_cj =
+                target.T_cam_body.linear() * T.linear() * rig_.cameras[hp.camera].T_cam_body.linear().transpose();
+            obs.WarpPattern(PatternWarp(host_intrinsics[hp.camera], hp.depth, R_cl_cj, intrinsics[l], p_cl));
+          }
           const Brightness& ab = result.brightness[hp.camera][l];
           obs.a = ab.a;
           obs.b = ab.b;

@@ -28,6 +28,11 @@ struct TrackingOptions {
   std::string loss = "huber";
   double loss_scale = 9.0;           // per pattern pixel, intensity units
   int pattern_size = 8;              // 8 (DSO) or 1
+  // Which blocks warp the pattern into the target image (PatternWarp,
+  // factors/photometric_observation.h) instead of shifting it unchanged as
+  // DSO does: "none", "cross_view" (pairs of two cameras, whose views of a
+  // patch differ most), "all".
+  std::string pattern_warp = "cross_view";
   int max_levels = 5;                // coarsest level used (pyramids permitting)
   int iterations_per_solve = 8;      // the coarsest level may take twice as many
   int reselections = 2;              // solves per level above single_selection_below
@@ -49,7 +54,9 @@ struct TrackingOptions {
   // blocks end with a per-pixel RMS below 2 x loss_scale (a wrong minimum
   // leaves many blocks far off while the RMSE may still look moderate).
   // Measured: wrong minima ended at 55-62%, good tracks at 69-93% (a 1 m
-  // gap on campus_day at 69%).
+  // gap on campus_day at 69%); with the cross-view patterns warped, one wrong
+  // minimum of a stress test ends at 72% and passes (test_tracking_problem:
+  // PanoramaSurvivesABlindedFrontCamera), so the inliers cannot part them.
   double min_inlier_fraction = 0.65;
   // Verdict: failure when the keyframe's points explain less than this
   // fraction of the variance of the target intensities (TrackingResult::

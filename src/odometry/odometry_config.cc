@@ -39,6 +39,9 @@ void ReadTracking(StrictYamlMap& map, TrackingOptions* o) {
   o->loss_scale = map.GetPositiveDouble("loss_scale", o->loss_scale);
   o->pattern_size = map.GetInt("pattern_size", o->pattern_size);
   if (o->pattern_size != 8 && o->pattern_size != 1) map.Fail("pattern_size", "must be 8 or 1");
+  o->pattern_warp = map.GetString("pattern_warp", o->pattern_warp);
+  if (o->pattern_warp != "none" && o->pattern_warp != "cross_view" && o->pattern_warp != "all")
+    map.Fail("pattern_warp", "is '" + o->pattern_warp + "', not one of none, cross_view, all");
   o->max_levels = map.GetIntInRange("max_levels", o->max_levels, 1, kIntMax);
   o->iterations_per_solve = map.GetIntInRange("iterations_per_solve", o->iterations_per_solve, 1, kIntMax);
   o->reselections = map.GetIntInRange("reselections", o->reselections, 1, kIntMax);
@@ -132,6 +135,7 @@ void WriteTracking(const TrackingOptions& o, YAML::Emitter& out) {
   PutString(out, "loss", o.loss);
   Put(out, "loss_scale", o.loss_scale);
   Put(out, "pattern_size", o.pattern_size);
+  PutString(out, "pattern_warp", o.pattern_warp);
   Put(out, "max_levels", o.max_levels);
   Put(out, "iterations_per_solve", o.iterations_per_solve);
   Put(out, "reselections", o.reselections);

@@ -26,14 +26,23 @@ Eigen::Matrix<double, N, 6> Tangent(const Eigen::Matrix<double, N, 7, Eigen::Row
   return J * PoseManifold::PlusJacobianAt(x);
 }
 
+// The warp of obs's pattern at the motion T_bf_bk.
 template <int N>
-void CompareTracking(int host_cam, int target_cam, const Pattern<N>& pattern) {
+Eigen::Matrix2d WarpAt(const PhotometricObservation<N>& obs, const Eigen::Isometry3d& T_bf_bk) {
+  const Eigen::Matrix3d R = obs.T_targetcam_body.linear() * T_bf_bk.linear() * obs.T_hostcam_body.linear().transpose();
+  const Eigen::Vector3d p_cl = obs.T_targetcam_body * (T_bf_bk * obs.HostPointInBody());
+  return PatternWarp(obs.host_camera, obs.host_depth, R, obs.target_camera, p_cl);
+}
+
+template <int N>
+void CompareTracking(int host_cam, int target_cam, const Pattern<N>& pattern, bool warp = false) {
   const TestScene scene;
   std::mt19937 rng(100 * host_cam + target_cam + N);
   int compared = 0;
   for (int trial = 0; trial < 300; ++trial) {
     const Eigen::Isometry3d T = RandomMotion(rng);
-    const auto obs = RandomObservation<N>(rng, scene, host_cam, target_cam, T, pattern);
+    auto obs = RandomObservation<N>(rng, scene, host_cam, target_cam, T, pattern);
+    if (warp) obs.WarpPattern(WarpAt(obs, T));
     const auto analytic = MakeTrackingFactor<N>(obs, Differentiation::kAnalytic);
     const auto automatic = MakeTrackingFactor<N>(obs, Differentiation::kAutomatic);
     // Evaluate near, not at, the pose the point was made from.
@@ -90,6 +99,42 @@ TEST(PhotometricFactor, TrackingAnalyticMatchesAutodiffSameCamera8) { CompareTra
 TEST(PhotometricFactor, TrackingAnalyticMatchesAutodiffCrossCamera8) { CompareTracking<8>(0, 1, DsoPattern8()); }
 TEST(PhotometricFactor, TrackingAnalyticMatchesAutodiffSameCamera1) { CompareTracking<1>(2, 2, SinglePixelPattern()); }
 TEST(PhotometricFactor, TrackingAnalyticMatchesAutodiffCrossCamera1) { CompareTracking<1>(3, 2, SinglePixelPattern()); }
+TEST(PhotometricFactor, TrackingAnalyticMatchesAutodiffWarpedCrossCamera8) {
+  CompareTracking<8>(0, 1, DsoPattern8(), true);
+}
+TEST(PhotometricFactor, TrackingAnalyticMatchesAutodiffWarpedSameCamera8) {
+  CompareTracking<8>(3, 3, DsoPattern8(), true);
+}
+
+// A o is where the host pixel u + o, at the host depth, lands in the target
+// (to first order in o).
+TEST(PhotometricFactor, PatternWarpMapsHostPixelsIntoTheTarget) {
+  const TestScene scene;
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 50; ++trial) {
+    const Eigen::Isometry3d T = RandomMotion(rng);
+    const int host = trial % 5, target = (host + (trial / 5) % 2) % 5;  // the same or the next camera
+    const auto obs = RandomObservation<8>(rng, scene, host, target, T, DsoPattern8());
+    const Eigen::Matrix2d A = WarpAt(obs, T);
+    const auto target_pixel = [&](const Eigen::Vector2d& host_pixel) {
+      const Eigen::Vector3d p_b = obs.T_hostcam_body.inverse() * obs.host_camera.Unproject(host_pixel, obs.host_depth);
+      return Eigen::Vector2d(obs.target_camera.Project(Eigen::Vector3d(obs.T_targetcam_body * (T * p_b))));
+    };
+    for (const Eigen::Vector2i& o : DsoPattern8()) {
+      if (o.isZero()) continue;
+      // Central differences: exact to third order.
+      const Eigen::Vector2d small = 1e-4 * o.cast<double>();
+      const Eigen::Vector2d moved = 0.5 * (target_pixel(obs.host_pixel + small) - target_pixel(obs.host_pixel - small));
+      EXPECT_LT((moved - A * small).norm(), 1e-5 * (A * small).norm()) << trial;
+    }
+    // Within one camera at a small motion, A is about the identity.
+    if (host == target) {
+      const auto same = RandomObservation<8>(rng, scene, 0, 0, Eigen::Isometry3d::Identity(), DsoPattern8());
+      EXPECT_LT((WarpAt(same, Eigen::Isometry3d::Identity()) - Eigen::Matrix2d::Identity()).norm(), 1e-9);
+    }
+  }
+}
+
 TEST(PhotometricFactor, BAAnalyticMatchesAutodiffSameCamera8) { CompareBA<8>(1, 1, DsoPattern8()); }
 TEST(PhotometricFactor, BAAnalyticMatchesAutodiffCrossCamera8) { CompareBA<8>(4, 0, DsoPattern8()); }
 TEST(PhotometricFactor, BAAnalyticMatchesAutodiffSameCamera1) { CompareBA<1>(0, 0, SinglePixelPattern()); }
