@@ -41,11 +41,12 @@ const Setup& TheSetup() {
   return setup;
 }
 
-void Run(benchmark::State& state, bool analytic, bool cross_view) {
+void Run(benchmark::State& state, bool analytic, bool cross_view, const std::string& pattern_warp = "cross_view") {
   const Setup& s = TheSetup();
   TrackingOptions options;
   options.analytic = analytic;
   options.cross_view = cross_view;
+  options.pattern_warp = pattern_warp;
   Tracker tracker(s.rig, options);
   tracker.SetKeyframe(s.keyframe, s.points);
   TrackingResult r;
@@ -83,9 +84,12 @@ void Run(benchmark::State& state, bool analytic, bool cross_view) {
 void BM_TrackAnalytic(benchmark::State& s) { Run(s, true, true); }
 void BM_TrackAutodiff(benchmark::State& s) { Run(s, false, true); }
 void BM_TrackAnalyticSameViewOnly(benchmark::State& s) { Run(s, true, false); }
+// The cross-view patterns shifted unchanged, as DSO does: what the warp costs.
+void BM_TrackAnalyticUnwarped(benchmark::State& s) { Run(s, true, true, "none"); }
 BENCHMARK(BM_TrackAnalytic)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TrackAutodiff)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TrackAnalyticSameViewOnly)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TrackAnalyticUnwarped)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace pdlvo

@@ -180,6 +180,7 @@ int main(int argc, char** argv) {
                            "with the ATE and RPE when the sequence has ground truth (metrics.json), per-frame\n"
                            "timing (timing.csv) and every option used (config_effective.yaml, a valid --config).",
                            {__FILE__, pdlvo::tools::DatasetFlagsSource()});
+  pdlvo::tools::ReuseFreedMemory();
   return pdlvo::tools::RunTool("pdlvo_run", [] {
     fs::create_directories(FLAGS_out);
     const std::string sequence = FLAGS_sequence.empty() ? DefaultSequence(FLAGS_out) : FLAGS_sequence;

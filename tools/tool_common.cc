@@ -2,6 +2,8 @@
 
 #include <gflags/gflags.h>
 
+#include <malloc.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
@@ -101,6 +103,12 @@ std::vector<double> ParseDoubleList(const std::string& text, const std::string& 
   }
   if (out.empty()) throw InputError("--" + flag + ": empty list");
   return out;
+}
+
+void ReuseFreedMemory() {
+  // Fixed thresholds also stop glibc's own adjustment of them.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);  // blocks below 256 MB come from the heap
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);    // and its free top is kept up to 1 GB
 }
 
 }  // namespace pdlvo::tools

@@ -23,6 +23,14 @@ bool FlagWasGiven(const char* name);
 // line of stderr and exit status 1.
 int RunTool(const std::string& tool, const std::function<int()>& body);
 
+// Keeps the memory the process frees for its next allocations instead of
+// handing it back to the system: every frame allocates and frees blocks of
+// megabytes (tracking and BA residual blocks), and glibc would otherwise map
+// them afresh and fault their pages in each time. The process holds its peak
+// memory to the end. Measured on full-size campus_day (150 frames, one core):
+// 40-52 -> 29-30 ms per frame, the window BA's median 48-63 -> 29 ms.
+void ReuseFreedMemory();
+
 // "1,2,5" -> {1, 2, 5}; raises InputError naming `flag` on anything else.
 std::vector<int> ParseIntList(const std::string& text, const std::string& flag);
 std::vector<double> ParseDoubleList(const std::string& text, const std::string& flag);
