@@ -43,7 +43,7 @@ constexpr double kMaxIntensity = 255.0;
 constexpr double kMinDepth = 1e-3;  // metres
 
 // A residual pattern: N offsets in whole pixels of the level in use, so that
-// all its samples share one pair of bilinear weights.
+// all its samples share one pair of bilinear weights (unless it is warped).
 template <int N>
 using Pattern = std::array<Eigen::Vector2i, N>;
 

@@ -130,6 +130,15 @@ std::string AteText(const std::optional<pdlvo::AteEvaluation>& ate) {
   return text;
 }
 
+// The keyframe cues as timing.csv lists them; empty fields where none were measured.
+std::string CuesColumns(const std::optional<pdlvo::KeyframeCues>& cues) {
+  if (!cues) return ",,,";
+  char text[128];
+  std::snprintf(text, sizeof(text), "%.5f,%.5f,%.4f,%.4f", cues->flow_t, cues->flow_rt, cues->visible_fraction,
+                cues->log_brightness);
+  return text;
+}
+
 // Cameras as timing.csv lists them: "1;3".
 std::string CameraList(const std::vector<int>& cameras) {
   std::string list;
@@ -239,12 +248,11 @@ int main(int argc, char** argv) {
       if (r.ba_ms > 0) ba_ms.push_back(r.ba_ms);
       tracked += r.tracked;
       write_keyframes(odometry.TakeFinishedKeyframes());
-      std::fprintf(timing, "%d,%.9f,%d,%d,%.3f,%.3f,%.3f,%.3f,%.4f,%.4f,%d,%.4f,%s,%s,%zu,%.3f,%.5f,%.5f,%.4f,%.4f\n", r.index,
+      std::fprintf(timing, "%d,%.9f,%d,%d,%.3f,%.3f,%.3f,%.3f,%.4f,%.4f,%d,%.4f,%s,%s,%zu,%.3f,%s\n", r.index,
                    r.timestamp, r.tracked ? 1 : 0, r.keyframe ? 1 : 0, r.track_ms, r.frontend_ms, r.ba_ms,
                    frame_ms.back(), r.tracking.rmse, r.tracking.inlier_fraction, r.tracking.guess,
                    r.tracking.explained_variance, MissingCameras(frame).c_str(), CameraList(r.dark_cameras).c_str(),
-                   frame.scan.size(), read_ms.back(), r.cues.flow_t, r.cues.flow_rt, r.cues.visible_fraction,
-                   r.cues.log_brightness);
+                   frame.scan.size(), read_ms.back(), CuesColumns(r.cues).c_str());
       std::fflush(timing);
       const pdlvo::StampedPose pose{r.timestamp, r.T_w_b};
       trajectory_writer.Append(pose);

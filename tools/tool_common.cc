@@ -106,9 +106,11 @@ std::vector<double> ParseDoubleList(const std::string& text, const std::string& 
 }
 
 void ReuseFreedMemory() {
-  // Fixed thresholds also stop glibc's own adjustment of them.
-  mallopt(M_MMAP_THRESHOLD, 256 << 20);  // blocks below 256 MB come from the heap
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);    // and its free top is kept up to 1 GB
+  // Blocks below 32 MB (glibc's largest mmap threshold on 64-bit) come from
+  // the heap, and the heap keeps up to 1 GB of free memory at its top. Fixed
+  // values also stop glibc's own adjustment of the thresholds.
+  if (mallopt(M_MMAP_THRESHOLD, 32 << 20) != 1 || mallopt(M_TRIM_THRESHOLD, 1 << 30) != 1)
+    std::cerr << "warning: malloc thresholds not set; freed memory goes back to the system\n";
 }
 
 }  // namespace pdlvo::tools

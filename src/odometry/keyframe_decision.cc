@@ -31,7 +31,9 @@ KeyframeCues MeasureKeyframeCues(const Rig& rig, const std::vector<DepthPoint>& 
     const Eigen::Vector3d p_c = host.intrinsics.Unproject(point.pixel, point.depth);
     const Eigen::Vector3d p_b = host.T_cam_body.inverse() * p_c;
     Eigen::Vector2d uv;
-    // Translation alone, seen from the host camera: p_c + R_cam_body t.
+    // Translation alone, seen from the host camera: p_c + R_cam_body t. The
+    // body's translation: what a rotation moves the off-centre cameras (a few
+    // centimetres on a Ladybug) is left to flow_rt.
     if (InView(host.intrinsics, p_c + host.T_cam_body.linear() * T_cur_kf.translation(), &uv)) {
       sum_t += ((uv - point.pixel) / size).squaredNorm();
       ++count_t;
@@ -57,7 +59,7 @@ KeyframeCues MeasureKeyframeCues(const Rig& rig, const std::vector<DepthPoint>& 
   for (int c = 0; c < pairs; ++c) {
     if (c >= static_cast<int>(brightness[c].size()) || c >= pair_residuals.cols()) continue;
     const int n = pair_residuals(c, c);
-    if (n <= 0 || brightness[c][c].a <= 0.0) continue;
+    if (n <= 0 || !(brightness[c][c].a > 0.0)) continue;
     weighted += n * std::abs(std::log(brightness[c][c].a));
     weights += n;
   }

@@ -12,9 +12,9 @@
 namespace pdlvo {
 
 struct KeyframeCues {
-  // RMS shift of the points in their host camera's image, as a fraction of
-  // the image's width + height (as DSO): under the translation of T_cur_kf
-  // alone (the parallax that changes how the points look), and under the
+  // RMS shift of the points in their host camera's image (each point in its
+  // own camera, one RMS over all), as a fraction of the image's width +
+  // height (as DSO): under the body's translation of T_cur_kf alone (the parallax that changes how the points look), and under the
   // whole motion, over the points that stay inside their host image.
   double flow_t = 0.0;
   double flow_rt = 0.0;
@@ -27,7 +27,7 @@ struct KeyframeCues {
   double log_brightness = 0.0;
 };
 
-// `cameras`: the cameras in use (empty: all). `brightness` and
+// `cameras`: the cameras the current frame can use (empty: all). `brightness` and
 // `pair_residuals` as TrackingResult gives them ([keyframe camera][current
 // camera]); either may be empty.
 KeyframeCues MeasureKeyframeCues(const Rig& rig, const std::vector<DepthPoint>& points,

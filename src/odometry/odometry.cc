@@ -123,10 +123,17 @@ FrameResult Odometry::Process(const Frame& frame) {
     velocity_ = velocity;
     return result;
   }
-  result.cues = MeasureKeyframeCues(rig_, keyframe_points_, T_cur_kf, options_.tracking.cross_view,
-                                    options_.tracking.cameras, result.tracking.brightness,
-                                    result.tracking.pair_residuals);
-  if (NeedsKeyframe(result.cues, result.tracking.inlier_fraction, frames_since_keyframe_, options_.keyframe)) {
+  // Visibility counts the cameras this frame can use (not dark, not missing).
+  std::vector<int> usable;
+  for (int c = 0; c < rig_.num_cameras() && c < static_cast<int>(pyramids.size()); ++c) {
+    const auto& listed = options_.tracking.cameras;
+    if (pyramids[c].num_levels() > 0 && (listed.empty() || std::find(listed.begin(), listed.end(), c) != listed.end()))
+      usable.push_back(c);
+  }
+  const KeyframeCues cues = MeasureKeyframeCues(rig_, keyframe_points_, T_cur_kf, options_.tracking.cross_view, usable,
+                                                result.tracking.brightness, result.tracking.pair_residuals);
+  result.cues = cues;
+  if (NeedsKeyframe(cues, result.tracking.inlier_fraction, frames_since_keyframe_, options_.keyframe)) {
     const Eigen::Isometry3d velocity = velocity_;
     MakeKeyframe(frame, pyramids, T_w_b, false, &result);
     velocity_ = velocity;

@@ -6,6 +6,7 @@
 // output T_w_body of every frame (w = body frame of the first frame).
 // Frames with missing images or scans go through: what is there is used.
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "core/frame.h"
@@ -66,7 +67,9 @@ struct FrameResult {
   int keyframe_points = -1;  // points with depth a keyframe attempt found (-1: none tried)
   std::vector<int> dark_cameras;  // left out: mean intensity below min_image_mean
   TrackingResult tracking;
-  KeyframeCues cues;  // of the tracked pose against the newest keyframe before this frame
+  // Of the tracked pose against the newest keyframe before this frame; none
+  // for the first keyframe and for frames not tracked.
+  std::optional<KeyframeCues> cues;
   double track_ms = 0.0, frontend_ms = 0.0, ba_ms = 0.0;
 };
 

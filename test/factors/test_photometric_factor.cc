@@ -127,7 +127,7 @@ TEST(PhotometricFactor, PatternWarpMapsHostPixelsIntoTheTarget) {
       const Eigen::Vector2d moved = 0.5 * (target_pixel(obs.host_pixel + small) - target_pixel(obs.host_pixel - small));
       EXPECT_LT((moved - A * small).norm(), 1e-5 * (A * small).norm()) << trial;
     }
-    // Within one camera at a small motion, A is about the identity.
+    // Within one camera and without motion, A is the identity.
     if (host == target) {
       const auto same = RandomObservation<8>(rng, scene, 0, 0, Eigen::Isometry3d::Identity(), DsoPattern8());
       EXPECT_LT((WarpAt(same, Eigen::Isometry3d::Identity()) - Eigen::Matrix2d::Identity()).norm(), 1e-9);

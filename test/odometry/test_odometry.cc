@@ -75,17 +75,19 @@ TEST(Odometry, KeyframesComeExactlyWhenTheCriteriaSaySo) {
   const OdometryOptions options;
   const std::vector<FrameResult> results = r.Results(20, options);
   ASSERT_TRUE(results[0].keyframe);
+  EXPECT_FALSE(results[0].cues.has_value());  // the first keyframe has none to compare with
   int last_keyframe = 0, by_flow = 0;
   for (std::size_t i = 1; i < results.size(); ++i) {
     const FrameResult& f = results[i];
     ASSERT_TRUE(f.tracked) << i;
     const int gap = static_cast<int>(i) - last_keyframe;
-    EXPECT_EQ(f.keyframe, NeedsKeyframe(f.cues, f.tracking.inlier_fraction, gap, options.keyframe)) << i;
+    ASSERT_TRUE(f.cues.has_value()) << i;
+    EXPECT_EQ(f.keyframe, NeedsKeyframe(*f.cues, f.tracking.inlier_fraction, gap, options.keyframe)) << i;
     // The view drifts away from the keyframe's: the flow grows between keyframes.
     if (gap > 1) {
-      EXPECT_GT(f.cues.flow_t, results[i - 1].cues.flow_t) << i;
+      EXPECT_GT(f.cues->flow_t, results[i - 1].cues->flow_t) << i;
     }
-    by_flow += f.keyframe && KeyframeScore(f.cues, options.keyframe) > 1.0;
+    by_flow += f.keyframe && KeyframeScore(*f.cues, options.keyframe) > 1.0;
     if (f.keyframe) last_keyframe = static_cast<int>(i);
   }
   EXPECT_GE(by_flow, 2);

@@ -290,6 +290,11 @@ TEST(PdlvoRun, AMissingImageOrACorruptScanCostsOnlyItself) {
   EXPECT_EQ(TimingRow(timing, 5)["scan_points"], "0");
   EXPECT_NE(TimingRow(timing, 4)["scan_points"], "0");
   EXPECT_GT(std::stod(TimingRow(timing, 4)["read_ms"]), 0.0);
+  // Keyframe cues: none for the first keyframe, measured for tracked frames.
+  EXPECT_EQ(TimingRow(timing, 0)["flow_t"], "");
+  EXPECT_EQ(TimingRow(timing, 0)["log_brightness"], "");
+  EXPECT_GT(std::stod(TimingRow(timing, 4)["flow_t"]), 0.0);
+  EXPECT_GT(std::stod(TimingRow(timing, 4)["visible_fraction"]), 0.5);
   const auto metrics = ParseFlatJson(ReadText(dir.File("o/metrics.json")));
   EXPECT_EQ(metrics.at("frames_with_faults"), "2");
   EXPECT_EQ(metrics.at("tracked_frames"), "8");
