@@ -108,16 +108,15 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
     const auto level_start = std::chrono::steady_clock::now();
     TrackingLevelStats stats;
     stats.level = level;
-    // Per target camera at this level: sampler and intrinsics.
+    // Per camera at this level: intrinsics (host and target), and the
+    // sampler of the current image where there is one.
     std::vector<ImageSampler> samplers(n);
     std::vector<PinholeCamera> intrinsics(n);
-    std::vector<PinholeCamera> host_intrinsics(n);
     std::vector<bool> available(n, false);
     for (int c : cameras_) {
-      host_intrinsics[c] = rig_.cameras[c].intrinsics.AtLevel(level);
+      intrinsics[c] = rig_.cameras[c].intrinsics.AtLevel(level);
       if (current[c].num_levels() <= level) continue;
       samplers[c] = ImageSampler(current[c].level(level));
-      intrinsics[c] = rig_.cameras[c].intrinsics.AtLevel(level);
       available[c] = true;
     }
     // What every block of a (keyframe camera j, current camera l) pair shares
@@ -170,7 +169,7 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
           if (warp_all || (warp_cross_view && l != hp.camera)) {
             const Eigen::Matrix3d R_cl_cj =
                 target.T_cam_body.linear() * T.linear() * rig_.cameras[hp.camera].T_cam_body.linear().transpose();
-            obs.WarpPattern(PatternWarp(host_intrinsics[hp.camera], hp.depth, R_cl_cj, intrinsics[l], p_cl));
+            obs.WarpPattern(PatternWarp(intrinsics[hp.camera], hp.depth, R_cl_cj, intrinsics[l], p_cl));
           }
           const Brightness& ab = result.brightness[hp.camera][l];
           obs.a = ab.a;

@@ -28,7 +28,8 @@ int RunTool(const std::string& tool, const std::function<int()>& body);
 // megabytes (tracking and BA residual blocks), and glibc would otherwise map
 // them afresh and fault their pages in each time. The process holds its peak
 // memory to the end. Measured on full-size campus_day (one core, 150
-// frames, alternately): 40-52 -> 29-30 ms per frame, the window BA's median
+// frames, alternately, the thresholds given through GLIBC_TUNABLES):
+// 40-52 -> 29-30 ms per frame, the window BA's median
 // 48-63 -> 29 ms; 300 frames: 28-29 ms per frame, max RSS 205 MB.
 void ReuseFreedMemory();
 

@@ -40,10 +40,9 @@ bool Odometry::MakeKeyframe(const Frame& frame, const std::vector<ImagePyramid>&
   // cameras in use.
   std::vector<ImageF> images = frame.images;
   std::vector<ImagePyramid> pyramids = all_pyramids;
-  const auto& used = options_.tracking.cameras;
+  const std::vector<int> usable = UsableCameras(all_pyramids);
   for (int c = 0; c < rig_.num_cameras() && c < static_cast<int>(images.size()); ++c) {
-    const bool listed = used.empty() || std::find(used.begin(), used.end(), c) != used.end();
-    if (listed && pyramids[c].num_levels() > 0) continue;
+    if (std::find(usable.begin(), usable.end(), c) != usable.end()) continue;
     images[c] = ImageF();
     pyramids[c] = ImagePyramid();
   }
@@ -124,14 +123,9 @@ FrameResult Odometry::Process(const Frame& frame) {
     return result;
   }
   // Visibility counts the cameras this frame can use (not dark, not missing).
-  std::vector<int> usable;
-  for (int c = 0; c < rig_.num_cameras() && c < static_cast<int>(pyramids.size()); ++c) {
-    const auto& listed = options_.tracking.cameras;
-    if (pyramids[c].num_levels() > 0 && (listed.empty() || std::find(listed.begin(), listed.end(), c) != listed.end()))
-      usable.push_back(c);
-  }
-  const KeyframeCues cues = MeasureKeyframeCues(rig_, keyframe_points_, T_cur_kf, options_.tracking.cross_view, usable,
-                                                result.tracking.brightness, result.tracking.pair_residuals);
+  const KeyframeCues cues =
+      MeasureKeyframeCues(rig_, keyframe_points_, T_cur_kf, options_.tracking.cross_view, UsableCameras(pyramids),
+                          result.tracking.brightness, result.tracking.pair_residuals);
   result.cues = cues;
   if (NeedsKeyframe(cues, result.tracking.inlier_fraction, frames_since_keyframe_, options_.keyframe)) {
     const Eigen::Isometry3d velocity = velocity_;
@@ -139,6 +133,16 @@ FrameResult Odometry::Process(const Frame& frame) {
     velocity_ = velocity;
   }
   return result;
+}
+
+std::vector<int> Odometry::UsableCameras(const std::vector<ImagePyramid>& pyramids) const {
+  const auto& listed = options_.tracking.cameras;
+  std::vector<int> usable;
+  for (int c = 0; c < rig_.num_cameras() && c < static_cast<int>(pyramids.size()); ++c) {
+    if (pyramids[c].num_levels() > 0 && (listed.empty() || std::find(listed.begin(), listed.end(), c) != listed.end()))
+      usable.push_back(c);
+  }
+  return usable;
 }
 
 std::vector<Keyframe> Odometry::TakeFinishedKeyframes() {

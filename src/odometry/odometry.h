@@ -109,6 +109,8 @@ class Odometry {
   // options_.min_keyframe_points points with depth.
   bool MakeKeyframe(const Frame& frame, const std::vector<ImagePyramid>& pyramids, const Eigen::Isometry3d& T_w_b,
                     bool restart_window, FrameResult* result);
+  // The cameras in use (options_.tracking.cameras) with an image in this frame.
+  std::vector<int> UsableCameras(const std::vector<ImagePyramid>& pyramids) const;
   // Copies the window's poses into keyframes_.
   void UpdateKeyframePoses();
 

@@ -149,8 +149,10 @@ TEST(TrackingProblem, LevelTimesSplitIntoTheirPhases) {
       EXPECT_GE(ms, 0.0) << "level " << l.level;
     EXPECT_GT(l.evaluate_ms, 0.0) << "level " << l.level;
     EXPECT_GT(l.select_ms, 0.0) << "level " << l.level;
+    // The phases are parts of the level's time. How large a part is a timing,
+    // which a busy machine moves (a ratio asserted here failed under load):
+    // the benchmark reports it.
     EXPECT_LE(phases, l.time_ms + 1e-6) << "level " << l.level;
-    EXPECT_GT(phases, 0.5 * l.time_ms) << "level " << l.level;  // the statistics are the smaller part
   }
 }
 
