@@ -54,6 +54,16 @@ inline Pattern<8> DsoPattern8() {
 }
 inline Pattern<1> SinglePixelPattern() { return {Eigen::Vector2i(0, 0)}; }
 
+// True if the four pixels bilinear interpolation at (u, v) reads (the
+// ImageSampler's, (u, v) inside the image) are all valid in `mask`.
+inline bool BilinearTapsValid(const cv::Mat1b& mask, double u, double v) {
+  const int x0 = std::min(static_cast<int>(u), mask.cols - 2);
+  const int y0 = std::min(static_cast<int>(v), mask.rows - 2);
+  const uint8_t* r0 = mask.ptr<uint8_t>(y0);
+  const uint8_t* r1 = mask.ptr<uint8_t>(y0 + 1);
+  return r0[x0] && r0[x0 + 1] && r1[x0] && r1[x0 + 1];
+}
+
 namespace internal {
 inline double Scalar(double x) { return x; }
 template <int M>
@@ -121,13 +131,7 @@ struct PhotometricObservation {
       const Eigen::Vector2d o = TargetOffset(m);
       const double pu = u + o.x(), pv = v + o.y();
       if (!target_image->InBounds(pu, pv)) return false;
-      if (target_mask != nullptr) {
-        const int x0 = std::min(static_cast<int>(pu), target_mask->cols - 2);
-        const int y0 = std::min(static_cast<int>(pv), target_mask->rows - 2);
-        const uint8_t* r0 = target_mask->ptr<uint8_t>(y0);
-        const uint8_t* r1 = target_mask->ptr<uint8_t>(y0 + 1);
-        if (!r0[x0] || !r0[x0 + 1] || !r1[x0] || !r1[x0 + 1]) return false;
-      }
+      if (target_mask != nullptr && !BilinearTapsValid(*target_mask, pu, pv)) return false;
     }
     return true;
   }

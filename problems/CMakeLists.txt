@@ -1,5 +1,6 @@
 add_library(pdlvo_problems
   brightness.cc
+  photometric_blocks.cc
   tracking_problem.cc
   window_ba.cc
 )

@@ -4,14 +4,22 @@
 // keyframe's points in every current camera where they land, coarse to fine
 // over the image pyramids.
 //
-// Per level: the pairs are selected at the current estimate (a point of
-// keyframe camera j enters a block for current camera l when it projects
-// inside l's image, in front of it, and its residual is not an outlier), the
-// brightness (a, b) of each (j, l) pair is re-estimated in closed form from
-// those blocks, the one-block Ceres problem is solved, and this repeats
-// `reselections` times so points that moved into another camera follow.
+// Per level: the blocks are selected at the current estimate
+// (problems/photometric_blocks.h: a point of keyframe camera j enters a
+// block for current camera l when it projects inside l's image and mask, in
+// front of it; the brightness (a, b) of each (j, l) pair is re-estimated from
+// those blocks; outliers under it are left out), the one-pose Ceres problem
+// is solved, and this repeats `reselections` times so points that moved into
+// another camera follow.
+//
+// Cameras triggered at different times (RigCamera::time_offset_s): each
+// camera of the keyframe and of the current frame is placed at its capture
+// time along its frame's motion (`twist`, per second in the body frame, held
+// fixed during the solve), so the estimate stays T_cur_kf between the body
+// frames at the frames' own times.
 #include <Eigen/Geometry>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,6 +27,7 @@
 #include "core/image_pyramid.h"
 #include "core/rig.h"
 #include "problems/brightness.h"
+#include "problems/photometric_blocks.h"
 
 namespace pdlvo {
 
@@ -65,6 +74,9 @@ struct TrackingOptions {
   // Measured (60 frames of each scenario at half size, all cameras): tracked
   // frames 0.69-0.93 except a few in fast_turns; all-dark frames -2.7.
   double min_explained_variance = 0.3;
+  // "estimated": (a, b) per pair from the blocks, starting from the previous
+  // estimate (SetBrightness); "fixed": (1, 0), the ablation.
+  std::string brightness = "estimated";
   bool analytic = true;              // analytic (fast) or automatic (reference) derivatives
   // All blocks as one Ceres residual block holding the square root of their
   // Gauss-Newton system (factors/square_root_batch.h; analytic only): the
@@ -115,44 +127,53 @@ class Tracker {
  public:
   Tracker(const Rig& rig, const TrackingOptions& options);
 
-  // The keyframe: one pyramid per camera (an empty pyramid: camera missing)
-  // and its points. Precomputes the points' pattern intensities per level.
-  void SetKeyframe(const std::vector<ImagePyramid>& pyramids, const std::vector<DepthPoint>& points);
+  // The keyframe: one pyramid per camera (an empty pyramid: camera missing),
+  // its points (depths in each camera at its capture time) and its body's
+  // motion (for the capture times). Precomputes the points' pattern
+  // intensities per level; the brightness starts again from (1, 0).
+  void SetKeyframe(const std::vector<ImagePyramid>& pyramids, const std::vector<DepthPoint>& points,
+                   const Vector6d& twist = Vector6d::Zero());
 
-  // Tracks `current` (one pyramid per camera) from one initial guess.
-  TrackingResult Track(const std::vector<ImagePyramid>& current, const Eigen::Isometry3d& initial) const;
+  // Tracks `current` (one pyramid per camera, its body moving with `twist`)
+  // from one initial guess.
+  TrackingResult Track(const std::vector<ImagePyramid>& current, const Eigen::Isometry3d& initial,
+                       const Vector6d& twist = Vector6d::Zero()) const;
 
   // DSO-style: tries the guesses in order and returns the first success whose
   // RMSE is at most `good_rmse`, else the success with the lowest RMSE, else
   // the last failure.
   TrackingResult TrackWithGuesses(const std::vector<ImagePyramid>& current,
-                                  const std::vector<Eigen::Isometry3d>& guesses, double good_rmse) const;
+                                  const std::vector<Eigen::Isometry3d>& guesses, double good_rmse,
+                                  const Vector6d& twist = Vector6d::Zero()) const;
 
-  // Brightness estimates to start from (e.g. those of the previous frame).
-  void SetBrightness(const std::vector<std::vector<Brightness>>& brightness) { brightness_ = brightness; }
+  // Brightness estimates to start from, [keyframe camera][current camera]
+  // (those of the previous frame's track).
+  void SetBrightness(const std::vector<std::vector<Brightness>>& brightness);
 
   int num_levels() const { return levels_; }
 
  private:
-  struct HostPoint {
-    int camera;
-    Eigen::Vector2d pixel;
-    double depth;
-    Eigen::Vector3d p_bk;  // in the keyframe body frame
-    // Pattern intensities per level; valid[k] false where the pattern leaves the host image.
-    std::vector<std::array<double, 8>> intensities;
-    std::vector<bool> valid;
-  };
+  // A keyframe point's host samples per level (empty where its pattern
+  // leaves the host image or mask at that level).
+  template <int N>
+  using HostSamples = std::vector<std::vector<std::optional<HostSample<N>>>>;  // [point][level]
 
   template <int N>
-  TrackingResult TrackImpl(const std::vector<ImagePyramid>& current, const Eigen::Isometry3d& initial) const;
+  TrackingResult TrackImpl(const std::vector<ImagePyramid>& current, const Eigen::Isometry3d& initial,
+                           const Vector6d& twist, const HostSamples<N>& hosts) const;
 
   Rig rig_;
   TrackingOptions options_;
+  BlockSelectionOptions selection_;
+  BlockForm form_;
   std::vector<int> cameras_;
+  std::vector<std::vector<cv::Mat1b>> masks_;  // [camera][level]
   int levels_ = 1;
-  std::vector<HostPoint> points_;
-  std::vector<std::vector<Brightness>> brightness_;
+  std::vector<ImagePyramid> keyframe_pyramids_;
+  std::vector<std::vector<CameraView>> keyframe_views_;  // [level][camera]
+  HostSamples<8> hosts8_;
+  HostSamples<1> hosts1_;
+  std::vector<Brightness> brightness_;  // [keyframe camera * n + current camera]
 };
 
 // Initial guesses in DSO's spirit: the given motion prediction, zero motion,

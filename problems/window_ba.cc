@@ -18,21 +18,21 @@ namespace pdlvo {
 namespace {
 
 constexpr int kN = 8;
-constexpr double kPatternRadius = 2.0;
 
-double Millis(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since).count();
+BlockForm FormOf(const WindowBAOptions& options) {
+  if (!options.analytic) return BlockForm::kAutomatic;
+  return options.square_root_batch ? BlockForm::kSquareRootBatch : BlockForm::kAnalytic;
 }
 
 }  // namespace
 
-struct WindowBA::Block {
-  int host, target;  // indices into keyframes_
-  int camera;
-  PhotometricObservation<kN> obs;
-};
-
-WindowBA::WindowBA(const Rig& rig, const WindowBAOptions& options) : rig_(rig), options_(options) {}
+WindowBA::WindowBA(const Rig& rig, const WindowBAOptions& options)
+    : rig_(rig), options_(options), form_(FormOf(options)), masks_(RigMaskPyramids(rig, options.max_levels)) {
+  selection_.loss_scale = options.loss_scale;
+  selection_.outlier_rms = options.outlier_rms;
+  selection_.saturation = options.saturation;
+  selection_.brightness = ParseBrightnessMode(options.brightness);
+}
 
 void WindowBA::AddKeyframe(WindowKeyframe keyframe) {
   CHECK_EQ(static_cast<int>(keyframe.pyramids.size()), rig_.num_cameras());
@@ -46,147 +46,69 @@ WindowKeyframe* WindowBA::keyframe(int id) {
   return nullptr;
 }
 
-// Samplers of every keyframe camera at one level; kept alive while blocks use them.
-struct LevelImages {
-  std::vector<std::vector<ImageSampler>> samplers;  // [keyframe][camera]
-  std::vector<std::vector<bool>> available;
-};
-
-static LevelImages MakeLevelImages(const std::vector<WindowKeyframe>& keyframes, int cameras, int level) {
-  LevelImages images;
-  images.samplers.assign(keyframes.size(), std::vector<ImageSampler>(cameras));
-  images.available.assign(keyframes.size(), std::vector<bool>(cameras, false));
-  for (std::size_t k = 0; k < keyframes.size(); ++k) {
-    for (int c = 0; c < cameras; ++c) {
-      const ImagePyramid& p = keyframes[k].pyramids[c];
-      if (p.num_levels() <= level) continue;
-      images.samplers[k][c] = ImageSampler(p.level(level));
-      images.available[k][c] = true;
-    }
-  }
-  return images;
+std::vector<std::vector<CameraView>> WindowBA::ViewsAt(int level) const {
+  std::vector<int> all(rig_.num_cameras());
+  for (int c = 0; c < rig_.num_cameras(); ++c) all[c] = c;
+  std::vector<std::vector<CameraView>> views;
+  views.reserve(keyframes_.size());
+  for (const WindowKeyframe& k : keyframes_)
+    views.push_back(MakeViews(rig_, k.pyramids, masks_, CaptureExtrinsics(rig_, k.twist), all, level));
+  return views;
 }
 
-namespace {
-
-// Selection shared by Optimize and Linearize; with touching >= 0 only the
-// blocks whose host or target is that keyframe (at level 0 a block's
-// selection does not depend on the others, so this is a subset of the full one).
-template <typename BlockT, typename BrightnessMap>
-std::vector<BlockT> Select(const Rig& rig, const std::vector<WindowKeyframe>& keyframes, const LevelImages& images,
-                           int level, const WindowBAOptions& options, BrightnessMap* brightness, bool update_brightness,
-                           int touching = -1) {
-  const auto pattern = DsoPattern8();
-  std::vector<BlockT> blocks;
-  std::vector<double> rms;
-  std::vector<std::array<double, kN>> target_values;
+std::vector<PhotometricBlock<kN>> WindowBA::Select(const std::vector<std::vector<CameraView>>& views, int level,
+                                                   int touching, bool estimate_brightness,
+                                                   BrightnessMap* brightness_map) const {
+  const int n = static_cast<int>(keyframes_.size());
+  const int cameras = rig_.num_cameras();
   std::vector<Eigen::Isometry3d> T_w_b;
-  T_w_b.reserve(keyframes.size());
-  for (const WindowKeyframe& k : keyframes) T_w_b.push_back(PoseFromArray(k.T_w_b.data()));
+  T_w_b.reserve(n);
+  for (const WindowKeyframe& k : keyframes_) T_w_b.push_back(PoseFromArray(k.T_w_b.data()));
+  // Brightness of (host s, target l, camera j) at index (s n + l) cameras + j.
+  const auto pair_index = [&](int s, int l, int j) { return (s * n + l) * cameras + j; };
+  std::vector<Brightness> brightness(n * n * cameras);
+  for (int s = 0; s < n; ++s)
+    for (int l = 0; l < n; ++l)
+      for (int j = 0; j < cameras; ++j) {
+        const auto it = brightness_map->find({keyframes_[s].id, keyframes_[l].id, j});
+        if (it != brightness_map->end()) brightness[pair_index(s, l, j)] = it->second;
+      }
   // Blocks are large: reserve for every point in every other keyframe, so
   // that growing the vector never copies them.
   std::size_t most = 0;
-  for (const WindowKeyframe& k : keyframes) most += k.points.size() * (keyframes.size() - 1);
+  for (const WindowKeyframe& k : keyframes_) most += k.points.size() * (n - 1);
+  std::vector<PhotometricBlock<kN>> blocks;
   blocks.reserve(most);
-  rms.reserve(most);
-  target_values.reserve(most);
-  for (int s = 0; s < static_cast<int>(keyframes.size()); ++s) {
-    for (const DepthPoint& dp : keyframes[s].points) {
+  for (int s = 0; s < n; ++s) {
+    for (int i = 0; i < static_cast<int>(keyframes_[s].points.size()); ++i) {
+      const DepthPoint& dp = keyframes_[s].points[i];
       const int j = dp.camera;
-      if (!images.available[s][j]) continue;
-      const RigCamera& cam = rig.cameras[j];
-      const PinholeCamera K = cam.intrinsics.AtLevel(level);
-      std::array<double, kN> host{};
-      const Eigen::Vector2d uk = PinholeCamera::ToLevel(dp.pixel, level);
-      bool host_ok = true;
-      for (int m = 0; m < kN && host_ok; ++m) {
-        const Eigen::Vector2d q = uk + pattern[m].cast<double>();
-        host_ok = images.samplers[s][j].InBounds(q.x(), q.y());
-        if (host_ok) host[m] = images.samplers[s][j](q.x(), q.y());
-      }
-      if (!host_ok) continue;
-      const Eigen::Vector3d p_w = T_w_b[s] * (cam.T_cam_body.inverse() * cam.intrinsics.Unproject(dp.pixel, dp.depth));
-      for (int l = 0; l < static_cast<int>(keyframes.size()); ++l) {
-        if (l == s || !images.available[l][j]) continue;
+      if (!views[s][j].available) continue;
+      HostSample<kN> host;
+      if (!SampleHost(views[s][j], j, dp.pixel, dp.depth, level, &host)) continue;
+      for (int l = 0; l < n; ++l) {
+        if (l == s || !views[l][j].available) continue;
         if (touching >= 0 && s != touching && l != touching) continue;
-        const Eigen::Vector3d p_bl = T_w_b[l].inverse() * p_w;
-        const Eigen::Vector3d p_cl = cam.T_cam_body * p_bl;
-        if (p_cl.z() < kMinDepth) continue;
-        if (!K.IsInside(K.Project(p_cl), kPatternRadius)) continue;
-        BlockT block;
-        block.host = s;
-        block.target = l;
-        block.camera = j;
-        PhotometricObservation<kN>& obs = block.obs;
-        obs.host_pixel = dp.pixel;
-        obs.host_depth = dp.depth;
-        obs.host_camera = cam.intrinsics;
-        obs.T_hostcam_body = cam.T_cam_body;
-        obs.host_intensities = host;
-        obs.T_targetcam_body = cam.T_cam_body;
-        obs.target_camera = K;
-        obs.target_image = &images.samplers[l][j];
-        obs.offsets = pattern;
-        const Brightness ab = (*brightness)[{keyframes[s].id, keyframes[l].id, j}];
-        obs.a = ab.a;
-        obs.b = ab.b;
-        double r[kN];
-        if (!obs.Residuals(p_bl, r)) continue;
-        std::array<double, kN> values;
-        bool saturated = false;
-        double sq = 0.0;
-        for (int m = 0; m < kN; ++m) {
-          values[m] = r[m] + ab.a * host[m] + ab.b;
-          saturated = saturated || values[m] >= options.saturation;
-          sq += r[m] * r[m];
-        }
-        if (saturated) continue;
-        rms.push_back(std::sqrt(sq / kN));
-        target_values.push_back(values);
-        blocks.push_back(block);
+        AddCandidate(host, views[s][j], views[l][j], T_w_b[l].inverse() * T_w_b[s], false, options_.saturation, s, l,
+                     pair_index(s, l, j), i, &blocks);
       }
     }
   }
-  if (blocks.empty()) return blocks;
   // Coarse levels start far from the solution: their outlier threshold adapts
   // to the typical residual. The finest level uses the fixed threshold, so
   // that a block's selection does not depend on the others (marginalisation
   // linearises exactly the blocks the solve used).
-  double threshold = options.outlier_rms;
-  if (level > 0) {
-    std::vector<double> sorted = rms;
-    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-    threshold = std::max(threshold, 2.0 * sorted[sorted.size() / 2]);
+  BlockSelectionOptions selection = selection_;
+  selection.adaptive_outliers = level > 0;
+  FinishSelection(selection, estimate_brightness, &blocks, &brightness);
+  if (estimate_brightness) {
+    for (int s = 0; s < n; ++s)
+      for (int l = 0; l < n; ++l)
+        for (int j = 0; j < cameras; ++j)
+          if (s != l) (*brightness_map)[{keyframes_[s].id, keyframes_[l].id, j}] = brightness[pair_index(s, l, j)];
   }
-  // Keep the inliers in place (front of the vector).
-  std::map<std::tuple<int, int, int>, std::vector<IntensityPair>> samples;
-  std::size_t count = 0;
-  for (std::size_t i = 0; i < blocks.size(); ++i) {
-    if (rms[i] > threshold) continue;
-    if (count != i) blocks[count] = blocks[i];
-    const BlockT& b = blocks[count++];
-    auto& list = samples[{keyframes[b.host].id, keyframes[b.target].id, b.camera}];
-    for (int m = 0; m < kN; ++m) list.push_back({b.obs.host_intensities[m], target_values[i][m]});
-  }
-  blocks.resize(count);
-  std::vector<BlockT>& kept = blocks;
-  if (update_brightness) {
-    for (auto& [key, list] : samples) (*brightness)[key] = EstimateBrightness(list, (*brightness)[key], options.loss_scale);
-  }
-  for (BlockT& b : kept) {
-    const Brightness ab = (*brightness)[{keyframes[b.host].id, keyframes[b.target].id, b.camera}];
-    b.obs.a = ab.a;
-    b.obs.b = ab.b;
-    const Eigen::Vector3d p_bl = PoseFromArray(keyframes[b.target].T_w_b.data()).inverse() *
-                                 (PoseFromArray(keyframes[b.host].T_w_b.data()) * b.obs.HostPointInBody());
-    std::array<double, kN> r;
-    b.obs.Residuals(p_bl, r.data());
-    b.obs.SetOutsideResiduals(r);
-  }
-  return kept;
+  return blocks;
 }
-
-}  // namespace
 
 WindowBAStats WindowBA::Optimize() {
   WindowBAStats stats;
@@ -199,35 +121,24 @@ WindowBAStats WindowBA::Optimize() {
       if (p.num_levels() > 0) levels = std::min(levels, p.num_levels());
   bool first = true;
   for (int level = levels - 1; level >= 0; --level) {
-    const LevelImages images = MakeLevelImages(keyframes_, rig_.num_cameras(), level);
+    const std::vector<std::vector<CameraView>> views = ViewsAt(level);
     for (int pass = 0; pass < options_.reselections; ++pass) {
       const auto build_start = std::chrono::steady_clock::now();
-      const std::vector<Block> blocks = Select<Block>(rig_, keyframes_, images, level, options_, &brightness_, true);
+      const std::vector<PhotometricBlock<kN>> blocks = Select(views, level, -1, true, &brightness_);
       ceres::Problem::Options problem_options;
       problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
       problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
       problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
       problem_options.disable_all_safety_checks = true;
       ceres::Problem problem(problem_options);
-      for (WindowKeyframe& k : keyframes_) problem.AddParameterBlock(k.T_w_b.data(), 7, &manifold);
+      std::vector<double*> poses;
+      for (WindowKeyframe& k : keyframes_) {
+        problem.AddParameterBlock(k.T_w_b.data(), 7, &manifold);
+        poses.push_back(k.T_w_b.data());
+      }
       problem.SetParameterBlockConstant(keyframes_.front().T_w_b.data());  // the gauge
       std::vector<std::unique_ptr<ceres::CostFunction>> factors;
-      if (options_.square_root_batch) {
-        // A batch shares its two pose blocks: one per ordered keyframe pair.
-        std::map<std::pair<int, int>, std::vector<BAResidual<kN>>> by_pair;
-        for (const Block& b : blocks) by_pair[{b.host, b.target}].emplace_back(b.obs);
-        for (auto& [pair, members] : by_pair) {
-          factors.push_back(std::make_unique<SquareRootBatch<BAResidual<kN>>>(std::move(members), loss.get()));
-          problem.AddResidualBlock(factors.back().get(), nullptr, keyframes_[pair.first].T_w_b.data(),
-                                   keyframes_[pair.second].T_w_b.data());
-        }
-      } else {
-        for (const Block& b : blocks) {
-          factors.push_back(MakeBAFactor<kN>(b.obs));
-          problem.AddResidualBlock(factors.back().get(), loss.get(), keyframes_[b.host].T_w_b.data(),
-                                   keyframes_[b.target].T_w_b.data());
-        }
-      }
+      AddBlocks(blocks, form_, loss.get(), poses, &problem, &factors);
       if (prior_ != nullptr && prior_->rank() > 0) {
         std::vector<double*> blocks_of_prior;
         for (int id : prior_->keyframe_ids()) {
@@ -237,7 +148,7 @@ WindowBAStats WindowBA::Optimize() {
         }
         problem.AddResidualBlock(prior_.get(), nullptr, blocks_of_prior);
       }
-      stats.build_ms += Millis(build_start);
+      stats.build_ms += ElapsedMs(build_start);
       const auto solve_start = std::chrono::steady_clock::now();
       ceres::Solver::Options solver_options;
       // Each row touches two 6-DoF blocks: the sparse normal equations are
@@ -249,7 +160,7 @@ WindowBAStats WindowBA::Optimize() {
       solver_options.function_tolerance = 1e-6;
       ceres::Solver::Summary summary;
       ceres::Solve(solver_options, &problem, &summary);
-      stats.solve_ms += Millis(solve_start);
+      stats.solve_ms += ElapsedMs(solve_start);
       if (first) stats.initial_cost = summary.initial_cost;
       first = false;
       stats.final_cost = summary.final_cost;
@@ -257,7 +168,8 @@ WindowBAStats WindowBA::Optimize() {
       stats.residuals = static_cast<int>(blocks.size());
       if (level == 0) {
         stats.pair_residuals.clear();
-        for (const Block& b : blocks) ++stats.pair_residuals[{keyframes_[b.host].id, keyframes_[b.target].id}];
+        for (const PhotometricBlock<kN>& b : blocks)
+          ++stats.pair_residuals[{keyframes_[b.host_pose].id, keyframes_[b.target_pose].id}];
       }
     }
   }
@@ -268,13 +180,13 @@ void WindowBA::Linearize(int touching, Eigen::MatrixXd* H, Eigen::VectorXd* g) c
   const int n = static_cast<int>(keyframes_.size());
   H->setZero(6 * n, 6 * n);
   g->setZero(6 * n);
-  const LevelImages images = MakeLevelImages(keyframes_, rig_.num_cameras(), 0);
-  auto brightness = brightness_;
-  const std::vector<Block> blocks = Select<Block>(rig_, keyframes_, images, 0, options_, &brightness, false, touching);
+  BrightnessMap brightness = brightness_;
+  const std::vector<std::vector<CameraView>> views = ViewsAt(0);  // the blocks point into them
+  const std::vector<PhotometricBlock<kN>> blocks = Select(views, 0, touching, false, &brightness);
   const std::unique_ptr<ceres::LossFunction> loss = MakeLoss(options_.loss, options_.loss_scale, kN);
-  for (const Block& b : blocks) {
+  for (const PhotometricBlock<kN>& b : blocks) {
     const auto factor = MakeBAFactor<kN>(b.obs);
-    const double* params[2] = {keyframes_[b.host].T_w_b.data(), keyframes_[b.target].T_w_b.data()};
+    const double* params[2] = {keyframes_[b.host_pose].T_w_b.data(), keyframes_[b.target_pose].T_w_b.data()};
     Eigen::Matrix<double, kN, 1> r;
     Eigen::Matrix<double, kN, 7, Eigen::RowMajor> Ja[2];
     double* jac[2] = {Ja[0].data(), Ja[1].data()};
@@ -283,7 +195,7 @@ void WindowBA::Linearize(int touching, Eigen::MatrixXd* H, Eigen::VectorXd* g) c
     double rho[3];
     loss->Evaluate(r.squaredNorm(), rho);
     const double w = rho[1];
-    const int idx[2] = {b.host, b.target};
+    const int idx[2] = {b.host_pose, b.target_pose};
     Eigen::Matrix<double, kN, 6> J[2];
     for (int i = 0; i < 2; ++i) J[i] = Ja[i] * PoseManifold::PlusJacobianAt(params[i]);
     for (int i = 0; i < 2; ++i) {
@@ -409,7 +321,7 @@ double WindowBA::Marginalize(int id) {
     (void)camera;
     it = (host == id || target == id) ? brightness_.erase(it) : std::next(it);
   }
-  return Millis(start);
+  return ElapsedMs(start);
 }
 
 }  // namespace pdlvo

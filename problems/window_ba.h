@@ -6,7 +6,8 @@
 // Residuals: for every ordered pair (s, l), s != l, every point hosted in
 // keyframe s camera j that projects into keyframe l camera j (inside, in
 // front, not an outlier, not saturated) adds a BA factor over (T_w_bs, T_w_bl).
-// Brightness (a, b) per (s, l, j) is re-estimated between solves.
+// Brightness (a, b) per (s, l, j) is re-estimated between solves. Selection,
+// brightness, outliers, masks and capture times: problems/photometric_blocks.h.
 //
 // Gauge: the oldest keyframe of the window is held constant. Photometric
 // residuals and the priors made from them constrain only relative poses (H
@@ -26,6 +27,7 @@
 #include "core/rig.h"
 #include "factors/marginalization_prior.h"
 #include "problems/brightness.h"
+#include "problems/photometric_blocks.h"
 
 namespace pdlvo {
 
@@ -33,7 +35,10 @@ struct WindowKeyframe {
   int id = 0;
   Eigen::Matrix<double, 7, 1> T_w_b;  // pose storage [t, q], the optimised block
   std::vector<ImagePyramid> pyramids;  // per camera
-  std::vector<DepthPoint> points;      // hosted here, with LiDAR depth
+  std::vector<DepthPoint> points;      // hosted here, with LiDAR depth (each camera at its capture time)
+  // The body's motion at the keyframe ([v; w] per second, body frame), which
+  // places cameras with a time offset at their capture time; held fixed.
+  Vector6d twist = Vector6d::Zero();
 };
 
 struct WindowBAOptions {
@@ -52,6 +57,10 @@ struct WindowBAOptions {
   // Gauss-Newton system (factors/square_root_batch.h): the same cost,
   // gradient and steps. false: one Ceres block per observation.
   bool square_root_batch = true;
+  bool analytic = true;  // false: one block per observation with automatic derivatives (reference)
+  // "estimated": (a, b) per (host, target, camera) from the blocks, starting
+  // from the previous estimate; "fixed": (1, 0), the ablation.
+  std::string brightness = "estimated";
   // Threads Ceres evaluates the window's residual blocks on. 1 repeats bit for
   // bit; more sum the cost in an order that depends on timing, so runs may
   // part in the last digits and then further.
@@ -108,14 +117,30 @@ class WindowBA {
   // touch that keyframe, plus the prior.
   void Linearize(int touching, Eigen::MatrixXd* H, Eigen::VectorXd* g) const;
 
-  struct Block;  // a selected residual
+  // Brightness per (host id, target id, camera).
+  using BrightnessMap = std::map<std::tuple<int, int, int>, Brightness>;
+
+  // Every window keyframe's views at `level` ([window index][camera]).
+  std::vector<std::vector<CameraView>> ViewsAt(int level) const;
+
+  // The blocks at the current estimate: every point of keyframe s camera j in
+  // the same camera of every other keyframe l; with touching >= 0 only those
+  // whose host or target is that window index (at level 0 a block's
+  // selection does not depend on the others, so this is a subset of the full
+  // one). With estimate_brightness the brightness is re-estimated into
+  // *brightness_map, otherwise used as it is. The blocks point into `views`,
+  // which must outlive them.
+  std::vector<PhotometricBlock<8>> Select(const std::vector<std::vector<CameraView>>& views, int level, int touching,
+                                          bool estimate_brightness, BrightnessMap* brightness_map) const;
 
   Rig rig_;
   WindowBAOptions options_;
+  BlockForm form_;
+  std::vector<std::vector<cv::Mat1b>> masks_;  // [camera][level]
+  BlockSelectionOptions selection_;
   std::vector<WindowKeyframe> keyframes_;
   std::unique_ptr<MarginalizationPrior> prior_;
-  // Brightness per (host id, target id, camera).
-  std::map<std::tuple<int, int, int>, Brightness> brightness_;
+  BrightnessMap brightness_;
 };
 
 }  // namespace pdlvo

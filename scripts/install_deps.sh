@@ -12,6 +12,7 @@ packages=(
   libyaml-cpp-dev
   libmatio-dev
   time  # bench/memory_growth.sh: peak RSS
+  python3-numpy python3-pandas python3-opencv  # scripts/pandaset_to_pdlvo.py
 )
 
 sudo_cmd=()

@@ -20,3 +20,12 @@ add_subdirectory(odometry)
 add_subdirectory(lidar_reference)
 add_subdirectory(tools)
 add_subdirectory(fuzz)
+
+# The PandaSet converter (scripts/pandaset_to_pdlvo.py), tested in Python when an interpreter is found.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME pandaset_to_pdlvo_py
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/test/python/test_pandaset_to_pdlvo.py
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(pandaset_to_pdlvo_py PROPERTIES ENVIRONMENT "PDLVO_SHARED_DIR=${PDLVO_SHARED_DIR}" TIMEOUT 300)
+endif()

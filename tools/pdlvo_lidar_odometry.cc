@@ -89,18 +89,27 @@ int main(int argc, char** argv) {
     pdlvo::LidarOdometry odometry(dataset->rig().T_body_lidar, options);
     pdlvo::TumTrajectoryWriter writer(FLAGS_out);
     pdlvo::Trajectory estimate;
-    int keyframes = 0;
+    int keyframes = 0, predicted = 0;
     double fitness_sum = 0.0;
     const int total = end - FLAGS_start_frame;
     const auto start = std::chrono::steady_clock::now();
     auto last_progress = start;
     for (int i = FLAGS_start_frame; i < end; ++i) {
-      const pdlvo::Frame frame = dataset->ReadFrame(i);
+      // Only the scan is read; a missing or corrupt one costs its frame,
+      // which takes the constant-velocity prediction.
+      const pdlvo::Frame frame = dataset->ReadFrameTolerant(i);
       pdlvo::LidarFrameResult r;
-      try {
-        r = odometry.Process(frame.scan);
-      } catch (const pdlvo::InputError& e) {
-        throw pdlvo::InputError(dataset->dir() + ": frame " + std::to_string(frame.index) + ": " + e.what());
+      if (frame.scan.size() == 0) {
+        std::fprintf(stderr, "\rpdlvo_lidar_odometry: frame %d: no scan; its pose is the constant-velocity prediction\n",
+                     frame.index);
+        r = odometry.Predict();
+        ++predicted;
+      } else {
+        try {
+          r = odometry.Process(frame.scan);
+        } catch (const pdlvo::InputError& e) {
+          throw pdlvo::InputError(dataset->dir() + ": frame " + std::to_string(frame.index) + ": " + e.what());
+        }
       }
       keyframes += r.keyframe;
       fitness_sum += r.fitness;
@@ -118,10 +127,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "\n");
     const double ms_per_frame = 1000.0 * Seconds(start) / estimate.size();
     const double mean_fitness = estimate.size() > 1 ? fitness_sum / (estimate.size() - 1) : 0.0;
-    std::printf("pdlvo_lidar_odometry: %zu frames, %d keyframes, path %.2f m, %.1f ms per frame, mean fitness %.4f m^2\n",
-                estimate.size(), keyframes, pdlvo::PathLength(estimate), ms_per_frame, mean_fitness);
+    std::printf("pdlvo_lidar_odometry: %zu frames (%d without a scan), %d keyframes, path %.2f m, %.1f ms per frame, "
+                "mean fitness %.4f m^2\n",
+                estimate.size(), predicted, keyframes, pdlvo::PathLength(estimate), ms_per_frame, mean_fitness);
     pdlvo::JsonObjectWriter json;
     json.AddInteger("frames", static_cast<int64_t>(estimate.size()));
+    json.AddInteger("frames_without_scan", predicted);
     json.AddInteger("keyframes", keyframes);
     json.AddNumber("path_length_m", pdlvo::PathLength(estimate));
     json.AddNumber("frame_ms_mean", ms_per_frame);

@@ -2,8 +2,11 @@
 #include <gflags/gflags.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include "core/errors.h"
 #include "synthetic/scenario.h"
@@ -17,6 +20,10 @@ DEFINE_int32(seed, -1, "Seed of world, motion, noise (default: the scenario's)."
 DEFINE_double(scale, 1.0, "Image scale in (0, 1]: shrinks images and intrinsics (0.5 for quick tests).");
 DEFINE_bool(write_depth, false, "Also write ground-truth depth: depth/cam<i>/<index>.png, 16-bit, millimetres, 0 = sky.");
 DEFINE_int32(num_threads, 2, "Rendering threads (the output does not depend on it).");
+DEFINE_string(camera_time_offsets_ms, "",
+              "Trigger time of each camera relative to the frame time, in ms, comma-separated, one per rig camera\n"
+              "(e.g. -10,-30,-50,-70,-90, as cameras fired while a LiDAR sweeps past them). Each camera's image is\n"
+              "rendered at its own time and rig.yaml records the offsets (time_offset_s). Default: the rig's.");
 DEFINE_string(format, "pdlvo", "Output layout: 'pdlvo' (DESIGN.md 5.1) or 'nclt' (the NCLT dataset layout, session =\n"
                                "scenario name; see src/synthetic/nclt_writer.h for its conventions).");
 
@@ -24,7 +31,7 @@ int main(int argc, char** argv) {
   pdlvo::tools::ParseFlags(
       &argc, &argv,
       "pdlvo_synth --scenario=data/scenarios/NAME.yaml --out=DIR [--frames=N] [--seed=S] [--scale=F] [--write_depth]\n"
-      "            [--format=pdlvo|nclt]\n"
+      "            [--format=pdlvo|nclt] [--camera_time_offsets_ms=O1,O2,...]\n"
       "Renders a synthetic sequence in the pdlvo format: images of every rig camera, LiDAR sweeps,\n"
       "groundtruth.tum (T_w_body, w = body frame of the first frame) and meta.yaml. Same seed and flags\n"
       "give identical files. Progress goes to stderr.",
@@ -38,8 +45,21 @@ int main(int argc, char** argv) {
       scenario.world.seed = scenario.seed;
       scenario.motion.seed = scenario.seed;
     }
+    if (!FLAGS_camera_time_offsets_ms.empty()) {
+      const std::vector<double> offsets =
+          pdlvo::tools::ParseDoubleList(FLAGS_camera_time_offsets_ms, "--camera_time_offsets_ms");
+      if (static_cast<int>(offsets.size()) != scenario.rig.num_cameras())
+        throw pdlvo::InputError("--camera_time_offsets_ms: " + std::to_string(offsets.size()) + " numbers for " +
+                                std::to_string(scenario.rig.num_cameras()) + " cameras");
+      for (int c = 0; c < scenario.rig.num_cameras(); ++c) {
+        if (std::abs(offsets[c]) > 1000.0) throw pdlvo::InputError("--camera_time_offsets_ms: beyond +-1000 ms");
+        scenario.rig.cameras[c].time_offset_s = 1e-3 * offsets[c];
+      }
+    }
     pdlvo::synthetic::SynthesisOptions options;
     if (FLAGS_format == "nclt") {
+      if (!FLAGS_camera_time_offsets_ms.empty())
+        throw pdlvo::InputError("--camera_time_offsets_ms: the nclt layout has no per-camera capture times");
       options.format = pdlvo::synthetic::SynthesisOptions::Format::kNclt;
     } else if (FLAGS_format != "pdlvo") {
       throw pdlvo::InputError("--format must be pdlvo or nclt, not '" + FLAGS_format + "'");

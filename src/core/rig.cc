@@ -59,6 +59,7 @@ RigCamera ReadCamera(const YAML::Node& node, const std::string& where, const std
       RigidTransformFromRowMajor(map.GetDoubles("T_body_cam", 16), where + ": T_body_cam");
   cam.T_cam_body = T_body_cam.inverse();
   cam.mask_file = map.GetString("mask", "");
+  cam.time_offset_s = map.GetDoubleInRange("time_offset_s", 0.0, -1.0, 1.0);
   if (map.Has("distortion")) cam.distortion = ReadDistortion(map.GetNode("distortion"), where + ": distortion");
   map.RejectUnknownKeys();
   if (!cam.mask_file.empty()) {
@@ -88,6 +89,19 @@ LensDistortion::Model ParseDistortionModel(const std::string& name, const std::s
 
 std::string DistortionModelName(LensDistortion::Model model) {
   return model == LensDistortion::Model::kRadtan ? "radtan" : "equidistant";
+}
+
+std::vector<Eigen::Isometry3d> CaptureExtrinsics(const Rig& rig, const Vector6d& twist_body) {
+  std::vector<Eigen::Isometry3d> out;
+  out.reserve(rig.cameras.size());
+  for (const RigCamera& cam : rig.cameras) {
+    if (cam.time_offset_s == 0.0) {
+      out.push_back(cam.T_cam_body);
+    } else {
+      out.push_back(cam.T_cam_body * SE3Exp(-cam.time_offset_s * twist_body));
+    }
+  }
+  return out;
 }
 
 Eigen::Isometry3d RigidTransformFromRowMajor(const std::vector<double>& m, const std::string& where) {
@@ -164,6 +178,7 @@ void WriteRigYaml(const Rig& rig, const std::string& path) {
     out << YAML::Key << "cy" << YAML::Value << K.cy;
     out << YAML::Key << "T_body_cam" << YAML::Value << YAML::Flow << ToRowMajor(cam.T_cam_body.inverse());
     if (!cam.mask_file.empty()) out << YAML::Key << "mask" << YAML::Value << cam.mask_file;
+    if (cam.time_offset_s != 0.0) out << YAML::Key << "time_offset_s" << YAML::Value << cam.time_offset_s;
     if (const std::optional<LensDistortion>& d = cam.distortion) {
       out << YAML::Key << "distortion" << YAML::Value << YAML::BeginMap;
       out << YAML::Key << "model" << YAML::Value << DistortionModelName(d->model);

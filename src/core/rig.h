@@ -44,6 +44,10 @@ struct RigCamera {
   // (relative to the rig file's folder).
   cv::Mat mask;
   std::string mask_file;
+  // The camera's image of a frame is taken at the frame's time plus this
+  // (seconds): cameras triggered as a LiDAR sweeps past them have offsets of
+  // tens of milliseconds; 0 for a synchronised rig.
+  double time_offset_s = 0.0;
 };
 
 struct Rig {
@@ -54,6 +58,13 @@ struct Rig {
 
   int num_cameras() const { return static_cast<int>(cameras.size()); }
 };
+
+// T_cam_body of every camera at its capture time, in a frame whose body moves
+// with `twist_body` ([v; w] per second in the body frame, right perturbation:
+// T_w_b(t + dt) = T_w_b(t) Exp(dt twist)): T_cam_body Exp(time_offset_s
+// twist)^-1, so that p_cam = T * p_body maps a point of the body frame at the
+// frame's time into the camera as it was when it took its image.
+std::vector<Eigen::Isometry3d> CaptureExtrinsics(const Rig& rig, const Vector6d& twist_body);
 
 // Reads rig.yaml; masks are loaded from files relative to its folder. Raises
 // InputError on a missing file, unknown key, non-finite number, non-rigid

@@ -86,6 +86,20 @@ SequenceReader::SequenceReader(const std::string& dir) : dir_(dir) {
   stamps_ = ReadFramesCsv((fs::path(dir) / "frames.csv").string());
   const std::string gt = (fs::path(dir) / "groundtruth.tum").string();
   if (fs::exists(gt)) ground_truth_ = ReadTumTrajectory(gt);
+  // Each camera's images are all PNG or all JPEG: the first frame that has
+  // one tells which (PNG where neither is found, so a fault names the PNG).
+  for (int c = 0; c < rig_.num_cameras(); ++c) {
+    std::string extension = ".png";
+    for (const FrameStamp& stamp : stamps_) {
+      const fs::path stem = fs::path(dir) / ("cam" + std::to_string(c)) / SixDigits(stamp.index);
+      if (fs::exists(stem.string() + ".png")) break;
+      if (fs::exists(stem.string() + ".jpg")) {
+        extension = ".jpg";
+        break;
+      }
+    }
+    image_extension_.push_back(extension);
+  }
   for (const RigCamera& camera : rig_.cameras) {
     undistortion_.push_back(camera.distortion
                                 ? std::optional<UndistortionMap>(MakeUndistortionMap(camera.intrinsics, *camera.distortion))
@@ -100,7 +114,7 @@ std::string SequenceReader::Description() const {
 }
 
 std::string SequenceReader::ImagePath(int camera, int frame_index) const {
-  return (fs::path(dir_) / ("cam" + std::to_string(camera)) / (SixDigits(frame_index) + ".png")).string();
+  return (fs::path(dir_) / ("cam" + std::to_string(camera)) / (SixDigits(frame_index) + image_extension_.at(camera))).string();
 }
 
 std::string SequenceReader::ScanPath(int frame_index) const {

@@ -1,7 +1,7 @@
 #pragma once
 // Reader and writer of the pdlvo sequence format (DESIGN.md 5.1):
 //   <dir>/rig.yaml, <dir>/frames.csv (header "index,timestamp"),
-//   <dir>/cam<i>/<index:06d>.png, <dir>/lidar/<index:06d>.pcd,
+//   <dir>/cam<i>/<index:06d>.png (or .jpg), <dir>/lidar/<index:06d>.pcd,
 //   optional <dir>/groundtruth.tum and <dir>/meta.yaml.
 #include <fstream>
 #include <optional>
@@ -47,6 +47,7 @@ class SequenceReader final : public Dataset {
   std::vector<FrameStamp> stamps_;
   std::optional<Trajectory> ground_truth_;
   std::vector<std::optional<UndistortionMap>> undistortion_;  // per camera, computed once
+  std::vector<std::string> image_extension_;                  // per camera: ".png" or ".jpg"
 };
 
 class SequenceWriter {

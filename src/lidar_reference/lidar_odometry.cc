@@ -200,4 +200,16 @@ LidarFrameResult LidarOdometry::Process(const LidarScan& scan) {
   return result;
 }
 
+LidarFrameResult LidarOdometry::Predict() {
+  State& s = *state_;
+  LidarFrameResult result;
+  result.converged = false;
+  if (!s.poses.empty()) {
+    result.T_w_b = s.ConstantVelocityGuess();
+    result.map_points = static_cast<int>(s.map->size());
+    s.poses.push_back(result.T_w_b);
+  }
+  return result;
+}
+
 }  // namespace pdlvo

@@ -59,6 +59,10 @@ class LidarOdometry {
   // scan keeps fewer than kMinScanPoints points after filtering.
   LidarFrameResult Process(const LidarScan& scan);
 
+  // A frame without a scan: the constant-velocity prediction, which the
+  // motion then goes on from (before the first scan: the origin, not kept).
+  LidarFrameResult Predict();
+
   static constexpr int kMinScanPoints = 100;
 
  private:

@@ -13,14 +13,15 @@ double Millis(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since).count();
 }
 
-// The points in the body frame, with the intensity of their host image.
+// The points in the body frame at the frame time (the cameras at their
+// capture times, T_cam_body), with the intensity of their host image.
 std::vector<KeyframePoint> BodyPoints(const std::vector<DepthPoint>& points, const std::vector<ImageF>& images,
-                                      const Rig& rig) {
+                                      const Rig& rig, const std::vector<Eigen::Isometry3d>& T_cam_body) {
   std::vector<KeyframePoint> out;
   out.reserve(points.size());
   for (const DepthPoint& point : points) {
     const RigCamera& camera = rig.cameras[point.camera];
-    const Eigen::Vector3d p_b = camera.T_cam_body.inverse() * camera.intrinsics.Unproject(point.pixel, point.depth);
+    const Eigen::Vector3d p_b = T_cam_body[point.camera].inverse() * camera.intrinsics.Unproject(point.pixel, point.depth);
     const ImageSampler image(images[point.camera]);
     out.push_back({p_b.cast<float>(), static_cast<float>(image(point.pixel.x(), point.pixel.y()))});
   }
@@ -32,8 +33,41 @@ std::vector<KeyframePoint> BodyPoints(const std::vector<DepthPoint>& points, con
 Odometry::Odometry(const Rig& rig, const OdometryOptions& options)
     : rig_(rig), options_(options), tracker_(rig, options.tracking), window_(rig, options.ba) {}
 
+Vector6d Odometry::CaptureTwist(const Vector6d& twist) const {
+  return options_.compensate_time_offsets ? twist : Vector6d::Zero();
+}
+
+LidarScan Odometry::KeyframeScan(const Frame& frame, const Eigen::Isometry3d& T_w_b, const Vector6d& twist,
+                                  bool* borrowed) {
+  *borrowed = false;
+  if (frame.scan.size() > 0) {
+    LidarScan scan = options_.deskew_scans ? DeskewScan(frame.scan, LidarTwist(rig_, twist)) : frame.scan;
+    earlier_scan_ = EarlierScan{scan, frame.index, T_w_b};
+    return scan;
+  }
+  if (!earlier_scan_) return LidarScan();
+  *borrowed = true;
+  const LidarScan& earlier = earlier_scan_->scan;
+  // Its keyframe's latest estimate, where the window still holds it (the BA
+  // may have moved it).
+  const auto keyframe = std::find_if(keyframes_.rbegin(), keyframes_.rend(),
+                                     [this](const Keyframe& k) { return k.index == earlier_scan_->index; });
+  const Eigen::Isometry3d& T_w_b_earlier = keyframe != keyframes_.rend() ? keyframe->T_w_b : earlier_scan_->T_w_b;
+  const Eigen::Isometry3f T_now_earlier =
+      (rig_.T_body_lidar.inverse() * T_w_b.inverse() * T_w_b_earlier * rig_.T_body_lidar).cast<float>();
+  LidarScan moved = earlier;
+  for (auto& p : moved.points) {
+    const Eigen::Vector3f q = T_now_earlier * Eigen::Vector3f(p.x, p.y, p.z);
+    p.x = q.x();
+    p.y = q.y();
+    p.z = q.z();
+  }
+  return moved;
+}
+
 bool Odometry::MakeKeyframe(const Frame& frame, const std::vector<ImagePyramid>& all_pyramids,
-                            const Eigen::Isometry3d& T_w_b, bool restart_window, FrameResult* result) {
+                            const Eigen::Isometry3d& T_w_b, const Vector6d& twist, bool restart_window,
+                            FrameResult* result) {
   const auto start = std::chrono::steady_clock::now();
   // Cameras left out (options.tracking.cameras, or without a usable image)
   // give no points and no BA residuals, so the whole point budget goes to the
@@ -46,12 +80,15 @@ bool Odometry::MakeKeyframe(const Frame& frame, const std::vector<ImagePyramid>&
     images[c] = ImageF();
     pyramids[c] = ImagePyramid();
   }
-  const auto projections = ProjectScan(frame.scan, rig_, options_.projection);
+  const Vector6d capture_twist = CaptureTwist(twist);
+  const std::vector<Eigen::Isometry3d> extrinsics = CaptureExtrinsics(rig_, capture_twist);
+  const LidarScan scan = KeyframeScan(frame, T_w_b, twist, &result->depth_from_earlier_scan);
+  const auto projections = ProjectScan(scan, rig_, extrinsics, options_.projection);
   const std::vector<DepthPoint> points = SelectPoints(images, rig_, projections, options_.selection);
   result->frontend_ms = Millis(start);
   result->keyframe_points = static_cast<int>(points.size());
   if (result->keyframe_points < options_.min_keyframe_points) return false;
-  keyframes_.push_back({frame.index, frame.timestamp, T_w_b, BodyPoints(points, images, rig_)});
+  keyframes_.push_back({frame.index, frame.timestamp, T_w_b, BodyPoints(points, images, rig_, extrinsics)});
   Eigen::Isometry3d pose = T_w_b;
   if (restart_window) window_ = WindowBA(rig_, options_.ba);
   if (options_.run_ba) {
@@ -60,6 +97,7 @@ bool Odometry::MakeKeyframe(const Frame& frame, const std::vector<ImagePyramid>&
     k.id = frame.index;
     k.T_w_b = PoseToVector(T_w_b);
     k.pyramids = pyramids;
+    k.twist = capture_twist;
     // The window's share: every n-th point (the selection spreads them over the images).
     const int stride = std::max<int>(1, static_cast<int>(points.size()) / std::max(1, options_.ba_points_per_keyframe));
     for (std::size_t i = 0; i < points.size(); i += stride) k.points.push_back(points[i]);
@@ -71,7 +109,7 @@ bool Odometry::MakeKeyframe(const Frame& frame, const std::vector<ImagePyramid>&
     pose = keyframes_.back().T_w_b;
     result->ba_ms = Millis(ba_start);
   }
-  tracker_.SetKeyframe(pyramids, points);
+  tracker_.SetKeyframe(pyramids, points, capture_twist);
   keyframe_points_ = points;
   keyframe_id_ = frame.index;
   T_w_kf_ = pose;
@@ -94,22 +132,30 @@ FrameResult Odometry::Process(const Frame& frame) {
     pyramids[c] = ImagePyramid();
     result.dark_cameras.push_back(c);
   }
+  const double dt = frame.timestamp - last_timestamp_;
+  last_timestamp_ = frame.timestamp;
   if (keyframe_id_ < 0) {
     // Until a frame has depth enough for the first keyframe, the frames stay
     // at the origin, untracked; the first keyframe defines it.
-    result.tracked = MakeKeyframe(frame, pyramids, Eigen::Isometry3d::Identity(), false, &result);
+    result.tracked = MakeKeyframe(frame, pyramids, Eigen::Isometry3d::Identity(), Vector6d::Zero(), false, &result);
     return result;
   }
   // Constant velocity: the last step's motion again.
   const Eigen::Isometry3d prediction = velocity_ * T_cur_kf_last_;
   const auto start = std::chrono::steady_clock::now();
   const double good_rmse = last_rmse_ > 0.0 ? options_.good_rmse_factor * last_rmse_ : options_.good_rmse;
-  result.tracking = tracker_.TrackWithGuesses(pyramids, TrackingGuesses(prediction), good_rmse);
+  result.tracking =
+      tracker_.TrackWithGuesses(pyramids, TrackingGuesses(prediction), good_rmse, CaptureTwist(twist_));
   result.track_ms = Millis(start);
   result.tracked = result.tracking.success;
-  if (result.tracked) last_rmse_ = result.tracking.rmse;
+  if (result.tracked) {
+    last_rmse_ = result.tracking.rmse;
+    tracker_.SetBrightness(result.tracking.brightness);
+  }
   const Eigen::Isometry3d T_cur_kf = result.tracked ? result.tracking.T_cur_kf : prediction;
   velocity_ = T_cur_kf * T_cur_kf_last_.inverse();
+  // Constant velocity over the step: T_prev_cur = Exp(dt twist).
+  twist_ = dt > 0.0 ? Vector6d(SE3Log(velocity_.inverse()) / dt) : Vector6d::Zero();
   T_cur_kf_last_ = T_cur_kf;
   ++frames_since_keyframe_;
   const Eigen::Isometry3d T_w_b = T_w_kf_ * T_cur_kf.inverse();
@@ -118,7 +164,7 @@ FrameResult Odometry::Process(const Frame& frame) {
     // Lost: a fresh keyframe from this frame's LiDAR at the predicted pose,
     // starting a new window (its oldest keyframe holds the gauge there).
     const Eigen::Isometry3d velocity = velocity_;
-    MakeKeyframe(frame, pyramids, T_w_b, true, &result);
+    MakeKeyframe(frame, pyramids, T_w_b, twist_, true, &result);
     velocity_ = velocity;
     return result;
   }
@@ -129,7 +175,7 @@ FrameResult Odometry::Process(const Frame& frame) {
   result.cues = cues;
   if (NeedsKeyframe(cues, result.tracking.inlier_fraction, frames_since_keyframe_, options_.keyframe)) {
     const Eigen::Isometry3d velocity = velocity_;
-    MakeKeyframe(frame, pyramids, T_w_b, false, &result);
+    MakeKeyframe(frame, pyramids, T_w_b, twist_, false, &result);
     velocity_ = velocity;
   }
   return result;

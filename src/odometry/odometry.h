@@ -46,6 +46,14 @@ struct OdometryOptions {
   // guesses, in fast turns the guesses are needed.
   double good_rmse = 12.0;
   double good_rmse_factor = 1.3;
+  // Scans with per-point times are moved to the frame time along the
+  // estimated motion (DeskewScan) before they give depth.
+  bool deskew_scans = true;
+  // Cameras with a time offset (RigCamera::time_offset_s) are placed where
+  // they were when they took their image, along the frame's estimated
+  // motion, in tracking, in the window BA and for their LiDAR depth; false:
+  // as if every camera fired at the frame time (the ablation).
+  bool compensate_time_offsets = true;
 
   OdometryOptions() {
     // Keyframes arrive tracked: the finest level suffices, and a few
@@ -65,6 +73,9 @@ struct FrameResult {
   bool tracked = false;   // false: the pose is the motion prediction
   bool keyframe = false;
   int keyframe_points = -1;  // points with depth a keyframe attempt found (-1: none tried)
+  // The keyframe attempt had no scan of its own and took its depth from the
+  // newest earlier scan, moved by the estimated motion.
+  bool depth_from_earlier_scan = false;
   std::vector<int> dark_cameras;  // left out: mean intensity below min_image_mean
   TrackingResult tracking;
   // Of the tracked pose against the newest keyframe before this frame; none
@@ -107,8 +118,16 @@ class Odometry {
  private:
   // False, changing nothing, when the frame has fewer than
   // options_.min_keyframe_points points with depth.
+  // `twist` is the frame's motion (body, per second).
   bool MakeKeyframe(const Frame& frame, const std::vector<ImagePyramid>& pyramids, const Eigen::Isometry3d& T_w_b,
-                    bool restart_window, FrameResult* result);
+                    const Vector6d& twist, bool restart_window, FrameResult* result);
+  // The motion that places the cameras at their capture times: `twist`, or
+  // zero without compensation.
+  Vector6d CaptureTwist(const Vector6d& twist) const;
+  // The scan that gives the keyframe its depth, in the LiDAR frame at the
+  // frame's time: the frame's own, deskewed; without one, the newest
+  // keyframe's scan moved by the estimated motion (*borrowed set); else empty.
+  LidarScan KeyframeScan(const Frame& frame, const Eigen::Isometry3d& T_w_b, const Vector6d& twist, bool* borrowed);
   // The cameras in use (options_.tracking.cameras) with an image in this frame.
   std::vector<int> UsableCameras(const std::vector<ImagePyramid>& pyramids) const;
   // Copies the window's poses into keyframes_.
@@ -122,6 +141,17 @@ class Odometry {
   Eigen::Isometry3d T_w_kf_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d T_cur_kf_last_ = Eigen::Isometry3d::Identity();  // of the previous frame
   Eigen::Isometry3d velocity_ = Eigen::Isometry3d::Identity();       // T_cur_prev of the previous step
+  Vector6d twist_ = Vector6d::Zero();  // the previous step's motion, body frame, per second
+  double last_timestamp_ = 0.0;
+  // The newest keyframe's scan, deskewed (LiDAR frame at its time), with the
+  // keyframe's frame index and pose: depth for a keyframe whose frame lost
+  // its scan.
+  struct EarlierScan {
+    LidarScan scan;
+    int index;
+    Eigen::Isometry3d T_w_b;
+  };
+  std::optional<EarlierScan> earlier_scan_;
   std::vector<DepthPoint> keyframe_points_;  // the newest keyframe's, for its cues
   int frames_since_keyframe_ = 0;
   double last_rmse_ = 0.0;  // of the previous successful track

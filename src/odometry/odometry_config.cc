@@ -27,6 +27,12 @@ std::string ReadLossName(StrictYamlMap& map, const std::string& default_name) {
   return name;
 }
 
+std::string ReadBrightnessMode(StrictYamlMap& map, const std::string& default_mode) {
+  const std::string mode = map.GetString("brightness", default_mode);
+  if (mode != "estimated" && mode != "fixed") map.Fail("brightness", "is '" + mode + "', not estimated or fixed");
+  return mode;
+}
+
 void ReadTracking(StrictYamlMap& map, TrackingOptions* o) {
   o->cross_view = map.GetBool("cross_view", o->cross_view);
   o->cameras = map.GetInts("cameras", o->cameras);
@@ -55,6 +61,7 @@ void ReadTracking(StrictYamlMap& map, TrackingOptions* o) {
   o->min_residuals = map.GetIntInRange("min_residuals", o->min_residuals, 1, kIntMax);
   o->min_inlier_fraction = map.GetDoubleInRange("min_inlier_fraction", o->min_inlier_fraction, 0.0, 1.0);
   o->min_explained_variance = map.GetDoubleInRange("min_explained_variance", o->min_explained_variance, -1e9, 1.0);
+  o->brightness = ReadBrightnessMode(map, o->brightness);
   o->analytic = map.GetBool("analytic", o->analytic);
   o->square_root_batch = map.GetBool("square_root_batch", o->square_root_batch);
 }
@@ -70,6 +77,8 @@ void ReadBA(StrictYamlMap& map, WindowBAOptions* o) {
   o->relative_eigenvalue_threshold =
       map.GetDoubleInRange("relative_eigenvalue_threshold", o->relative_eigenvalue_threshold, 0.0, 1.0);
   o->marginalize_min_overlap = map.GetDoubleInRange("marginalize_min_overlap", o->marginalize_min_overlap, 0.0, 1.0);
+  o->brightness = ReadBrightnessMode(map, o->brightness);
+  o->analytic = map.GetBool("analytic", o->analytic);
   o->square_root_batch = map.GetBool("square_root_batch", o->square_root_batch);
   o->num_threads = map.GetIntInRange("num_threads", o->num_threads, 1, 64);
 }
@@ -149,6 +158,7 @@ void WriteTracking(const TrackingOptions& o, YAML::Emitter& out) {
   Put(out, "min_residuals", o.min_residuals);
   Put(out, "min_inlier_fraction", o.min_inlier_fraction);
   Put(out, "min_explained_variance", o.min_explained_variance);
+  PutString(out, "brightness", o.brightness);
   PutBool(out, "analytic", o.analytic);
   PutBool(out, "square_root_batch", o.square_root_batch);
   out << YAML::EndMap;
@@ -165,6 +175,8 @@ void WriteBA(const WindowBAOptions& o, YAML::Emitter& out) {
   Put(out, "saturation", o.saturation);
   Put(out, "relative_eigenvalue_threshold", o.relative_eigenvalue_threshold);
   Put(out, "marginalize_min_overlap", o.marginalize_min_overlap);
+  PutString(out, "brightness", o.brightness);
+  PutBool(out, "analytic", o.analytic);
   PutBool(out, "square_root_batch", o.square_root_batch);
   Put(out, "num_threads", o.num_threads);
   out << YAML::EndMap;
@@ -232,6 +244,8 @@ OdometryOptions ParseOdometryConfig(const std::string& text, const std::string& 
   o.min_image_mean = map.GetDoubleInRange("min_image_mean", o.min_image_mean, 0.0, 255.0);
   o.good_rmse = map.GetPositiveDouble("good_rmse", o.good_rmse);
   o.good_rmse_factor = map.GetPositiveDouble("good_rmse_factor", o.good_rmse_factor);
+  o.deskew_scans = map.GetBool("deskew_scans", o.deskew_scans);
+  o.compensate_time_offsets = map.GetBool("compensate_time_offsets", o.compensate_time_offsets);
   map.RejectUnknownKeys();
   return o;
 }
@@ -253,6 +267,8 @@ void WriteOdometryConfig(const OdometryOptions& o, const std::string& path, cons
   Put(out, "min_image_mean", o.min_image_mean);
   Put(out, "good_rmse", o.good_rmse);
   Put(out, "good_rmse_factor", o.good_rmse_factor);
+  PutBool(out, "deskew_scans", o.deskew_scans);
+  PutBool(out, "compensate_time_offsets", o.compensate_time_offsets);
   out << YAML::EndMap;
   if (!out.good()) throw FileError(path, "cannot format the config: " + out.GetLastError());
   std::ofstream file(path);

@@ -103,10 +103,11 @@ void SynthesizeSequence(const Scenario& scenario, const std::string& out_dir, co
       const RigCamera& cam = rig.cameras[c];
       const Eigen::Isometry3d T_body_cam = cam.T_cam_body.inverse();
       ImageF radiance, sample, depth;
+      const double t_cam = t + cam.time_offset_s;  // the camera's trigger time
       for (int s = 0; s < scenario.blur_samples; ++s) {
         const double ts = scenario.blur_samples == 1
-                              ? t
-                              : t + scenario.exposure_time_s * (static_cast<double>(s) / (scenario.blur_samples - 1) - 0.5);
+                              ? t_cam
+                              : t_cam + scenario.exposure_time_s * (static_cast<double>(s) / (scenario.blur_samples - 1) - 0.5);
         const bool centre = 2 * s + 1 == scenario.blur_samples;
         RenderRadiance(scene, cam.intrinsics, trajectory.T_scene_body(ts) * T_body_cam, render, &sample,
                        centre && options.write_depth ? &depth : nullptr);

@@ -116,6 +116,7 @@ TEST(Rig, BadInputRaisesErrorsNamingTheFileAndTheFault) {
       {"no_lidar", Replace(kOneCameraRig, "lidar:", "lidar_typo:"), "lidar"},
       {"missing_mask", Replace(kOneCameraRig, "    T_body_cam", "    mask: nope.png\n    T_body_cam"), "nope.png"},
       {"syntax", "cameras: [\n", "YAML"},
+      {"time_offset", Replace(kOneCameraRig, "    fx: 50", "    fx: 50\n    time_offset_s: 5"), "time_offset_s"},
   };
   for (const Case& c : cases) {
     dir.Write(c.name + ".yaml", c.text);
@@ -123,6 +124,40 @@ TEST(Rig, BadInputRaisesErrorsNamingTheFileAndTheFault) {
     EXPECT_NE(message.find(c.name + ".yaml"), std::string::npos) << c.name << ": " << message;
     EXPECT_NE(message.find(c.expected_fragment), std::string::npos) << c.name << ": " << message;
   }
+}
+
+TEST(Rig, TimeOffsetIsReadAndWritten) {
+  testing::TempDir dir;
+  dir.Write("rig.yaml", Replace(kOneCameraRig, "    fx: 50", "    fx: 50\n    time_offset_s: -0.0999"));
+  Rig rig = ReadRigYaml(dir.File("rig.yaml"));
+  EXPECT_EQ(rig.cameras[0].time_offset_s, -0.0999);
+  WriteRigYaml(rig, dir.File("back.yaml"));
+  EXPECT_EQ(ReadRigYaml(dir.File("back.yaml")).cameras[0].time_offset_s, -0.0999);
+  dir.Write("plain.yaml", kOneCameraRig);
+  EXPECT_EQ(ReadRigYaml(dir.File("plain.yaml")).cameras[0].time_offset_s, 0.0);
+}
+
+// A camera that fires dt after the frame time sees from T_w_b Exp(dt twist)
+// T_body_cam: CaptureExtrinsics is the inverse of that, relative to the body.
+TEST(Rig, CaptureExtrinsicsPlaceEachCameraAtItsTriggerTime) {
+  testing::TempDir dir;
+  dir.Write("rig.yaml", kOneCameraRig);
+  Rig rig = ReadRigYaml(dir.File("rig.yaml"));
+  rig.cameras.push_back(rig.cameras[0]);
+  rig.cameras[1].name = "late";
+  rig.cameras[1].time_offset_s = -0.08;
+  Vector6d twist;
+  twist << 9.0, 0.5, -0.2, 0.02, -0.03, 0.4;  // 9 m/s forward, turning
+  const std::vector<Eigen::Isometry3d> T = CaptureExtrinsics(rig, twist);
+  ASSERT_EQ(T.size(), 2u);
+  EXPECT_LT((T[0].matrix() - rig.cameras[0].T_cam_body.matrix()).norm(), 1e-15);
+  // T_w_cam = T_w_b Exp(dt twist) T_body_cam, with T_w_b anywhere.
+  const Eigen::Isometry3d T_w_b = MakeIsometry(SO3ExpQuaternion(Eigen::Vector3d(0.1, -0.3, 1.2)), Eigen::Vector3d(4, 5, 6));
+  const Eigen::Isometry3d T_w_cam = T_w_b * SE3Exp(-0.08 * twist) * rig.cameras[1].T_cam_body.inverse();
+  EXPECT_LT((T[1].matrix() - (T_w_cam.inverse() * T_w_b).matrix()).norm(), 1e-12);
+  // 9 m/s for 80 ms: the camera was 0.72 m behind.
+  EXPECT_NEAR((T[1].inverse().translation() - T[0].inverse().translation()).x(), -0.72, 0.02);
+  EXPECT_TRUE(CaptureExtrinsics(rig, Vector6d::Zero())[1].isApprox(rig.cameras[1].T_cam_body));
 }
 
 TEST(Rig, MaskOfTheWrongSizeIsAnError) {

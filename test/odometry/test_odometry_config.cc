@@ -45,6 +45,7 @@ YAML::Node Changed(const std::string& key, const YAML::Node& value) {
   if (key == "loss") return YAML::Node("cauchy");
   if (key == "pattern_size") return YAML::Node(1);
   if (key == "pattern_warp") return YAML::Node("all");
+  if (key == "brightness") return YAML::Node("fixed");
   int integer = 0;
   if (YAML::convert<int>::decode(value, integer)) return YAML::Node(integer + 1);
   // Doubles: 0.9 x stays inside every range ([0, 1] fractions, positive values).

@@ -86,20 +86,19 @@ TEST(OdometryFaults, MissingImagesAndScansCostOnlyThemselves) {
   ASSERT_EQ(run.results.size(), static_cast<std::size_t>(kFrames));
   EXPECT_EQ(run.faults[5].size(), 1u);
   EXPECT_EQ(run.faults[9].size(), 1u);
-  int deferred = 0;
+  // Keyframes due without a scan of their own take their depth from the
+  // newest keyframe's scan moved by the estimated motion.
+  int borrowed = 0;
   for (int i = 0; i < kFrames; ++i) {
     EXPECT_TRUE(run.results[i].tracked) << "frame " << i;
-    if (i == 24) {
-      EXPECT_FALSE(run.results[i].keyframe) << "an all-NaN scan has no depth";
-    }
+    const bool no_scan = (i >= 14 && i < 20) || i == 24;  // lost, or all NaN
     if (i >= 14 && i < 20) {
       EXPECT_EQ(run.faults[i].size(), 1u) << i;
-      EXPECT_FALSE(run.results[i].keyframe) << "frame " << i << " has no depth";
-      deferred += run.results[i].keyframe_points == 0;  // tried, found no depth
     }
+    EXPECT_EQ(run.results[i].depth_from_earlier_scan, no_scan && run.results[i].keyframe_points >= 0) << "frame " << i;
+    if (run.results[i].keyframe) borrowed += run.results[i].depth_from_earlier_scan;
   }
-  // Keyframes were due without depth (0 points found) and were put off.
-  EXPECT_GE(deferred, 1);
+  EXPECT_GE(borrowed, 1);
   EXPECT_TRUE(run.faults[24].empty());  // a valid file, only empty once its NaNs are dropped
   std::printf("campus_day, 30 frames, 2 lost images, 6 lost scans, a white image, an all-NaN scan: ATE %.4f m\n",
               run.ate_m);

@@ -110,6 +110,32 @@ TEST(WindowBA, SquareRootBatchesSolveLikeOneBlockPerObservation) {
   }
 }
 
+// The window BA with automatic derivatives (one block per observation) takes
+// the steps of the analytic one: the same selections and poses up to rounding.
+TEST(WindowBA, AutomaticDerivativesSolveLikeAnalytic) {
+  const Window& w = TheWindow();
+  WindowBAOptions analytic;
+  analytic.square_root_batch = false;
+  analytic.max_levels = 1;
+  analytic.iterations_per_level = 5;
+  WindowBAOptions automatic = analytic;
+  automatic.analytic = false;
+  WindowBA a = w.Make(0.3, 0.03, 11, analytic), b = w.Make(0.3, 0.03, 11, automatic);
+  const WindowBAStats sa = a.Optimize(), sb = b.Optimize();
+  std::printf("window BA analytic: cost %.1f -> %.1f, %d iterations; autodiff: %.1f -> %.1f, %d iterations\n",
+              sa.initial_cost, sa.final_cost, sa.iterations, sb.initial_cost, sb.final_cost, sb.iterations);
+  EXPECT_EQ(sa.residuals, sb.residuals);
+  EXPECT_NEAR(sa.final_cost, sb.final_cost, 1e-6 * sb.final_cost);
+  double rot_a, rot_b;
+  EXPECT_LT(Worst(a, *w.reader, &rot_a), Worst(w.Make(0.3, 0.03, 11, analytic), *w.reader, &rot_b));
+  for (std::size_t i = 0; i < a.keyframes().size(); ++i) {
+    const Eigen::Isometry3d d =
+        PoseFromArray(a.keyframes()[i].T_w_b.data()).inverse() * PoseFromArray(b.keyframes()[i].T_w_b.data());
+    EXPECT_LT(d.translation().norm(), 1e-6) << "keyframe " << i;
+    EXPECT_LT(SO3Log(Eigen::Matrix3d(d.linear())).norm(), 1e-7) << "keyframe " << i;
+  }
+}
+
 // DSO's rule: never the newest two; a keyframe that no longer sees what the
 // newest sees leaves first; otherwise the largest distance score.
 TEST(WindowBA, KeyframeToMarginalizeFollowsDSO) {

@@ -1,7 +1,10 @@
 #include "odometry/frontend/lidar_projection.h"
 
+#include <glog/logging.h>
+
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "odometry/frontend/pixel_buckets.h"
 
@@ -10,9 +13,19 @@ namespace pdlvo {
 LidarScan DeskewScan(const LidarScan& scan, const Vector6d& twist_lidar) {
   if (!scan.has_time()) return scan;
   LidarScan out = scan;
+  // Points come in firing order: the motion of a time step of 20 us (0.2 mm
+  // at 10 m/s) is shared by the points of that step.
+  constexpr double kStep = 2e-5;
+  long cached_step = std::numeric_limits<long>::min();
+  Eigen::Isometry3d motion = Eigen::Isometry3d::Identity();
   for (std::size_t i = 0; i < scan.size(); ++i) {
+    const long step = std::lround(static_cast<double>(scan.time[i]) / kStep);
+    if (step != cached_step) {
+      motion = SE3Exp((static_cast<double>(step) * kStep) * twist_lidar);
+      cached_step = step;
+    }
     const auto& p = scan.points[i];
-    const Eigen::Vector3d q = SE3Exp(static_cast<double>(scan.time[i]) * twist_lidar) * Eigen::Vector3d(p.x, p.y, p.z);
+    const Eigen::Vector3d q = motion * Eigen::Vector3d(p.x, p.y, p.z);
     out.points[i].x = static_cast<float>(q.x());
     out.points[i].y = static_cast<float>(q.y());
     out.points[i].z = static_cast<float>(q.z());
@@ -21,13 +34,26 @@ LidarScan DeskewScan(const LidarScan& scan, const Vector6d& twist_lidar) {
   return out;
 }
 
+Vector6d LidarTwist(const Rig& rig, const Vector6d& twist_body) {
+  return SE3Adjoint(rig.T_body_lidar.inverse()) * twist_body;
+}
+
 std::vector<std::vector<LidarProjection>> ProjectScan(const LidarScan& scan, const Rig& rig,
                                                       const ProjectionOptions& options) {
+  std::vector<Eigen::Isometry3d> T_cam_body;
+  for (const RigCamera& cam : rig.cameras) T_cam_body.push_back(cam.T_cam_body);
+  return ProjectScan(scan, rig, T_cam_body, options);
+}
+
+std::vector<std::vector<LidarProjection>> ProjectScan(const LidarScan& scan, const Rig& rig,
+                                                      const std::vector<Eigen::Isometry3d>& T_cam_body,
+                                                      const ProjectionOptions& options) {
+  CHECK_EQ(static_cast<int>(T_cam_body.size()), rig.num_cameras());
   std::vector<std::vector<LidarProjection>> out(rig.num_cameras());
   for (int c = 0; c < rig.num_cameras(); ++c) {
     const RigCamera& cam = rig.cameras[c];
     const PinholeCamera& K = cam.intrinsics;
-    const Eigen::Isometry3d T_cam_lidar = cam.T_cam_body * rig.T_body_lidar;
+    const Eigen::Isometry3d T_cam_lidar = T_cam_body[c] * rig.T_body_lidar;
     std::vector<LidarProjection> candidates;
     for (std::size_t i = 0; i < scan.size(); ++i) {
       const auto& p = scan.points[i];

@@ -33,13 +33,24 @@ struct ProjectionOptions {
 // Constant-velocity deskew: a point measured at time t (relative to the frame
 // time) is moved by Exp(t * twist) into the sensor frame at the frame time,
 // where twist = [v; w] is the sensor's velocity in its own frame (right
-// perturbation, DESIGN.md 3). Scans without per-point times are returned as
-// they are.
+// perturbation, DESIGN.md 3); times are rounded to 20 us. Scans without
+// per-point times are returned as they are.
 LidarScan DeskewScan(const LidarScan& scan, const Vector6d& twist_lidar);
 
 // Per camera, the projections of the scan that survive the tests above,
 // ordered by point index. NaN points are skipped.
 std::vector<std::vector<LidarProjection>> ProjectScan(const LidarScan& scan, const Rig& rig,
                                                       const ProjectionOptions& options);
+
+// The same through each camera's T_cam_body at its capture time
+// (CaptureExtrinsics), for a scan in the LiDAR frame at the frame time
+// (deskewed): depths are then those each camera saw when it took its image.
+std::vector<std::vector<LidarProjection>> ProjectScan(const LidarScan& scan, const Rig& rig,
+                                                      const std::vector<Eigen::Isometry3d>& T_cam_body,
+                                                      const ProjectionOptions& options);
+
+// The body's twist carried into the LiDAR frame (Ad(T_lidar_body) twist): the
+// motion DeskewScan needs.
+Vector6d LidarTwist(const Rig& rig, const Vector6d& twist_body);
 
 }  // namespace pdlvo

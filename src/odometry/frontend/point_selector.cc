@@ -11,8 +11,17 @@
 namespace pdlvo {
 namespace {
 
-// The median gradient magnitude of every block (block_size x block_size).
-cv::Mat1f BlockMedians(const ImageF& magnitude, int block_size) {
+// The median gradient magnitude of every block (block_size x block_size),
+// over the pixels whose gradient reads only valid pixels of `mask` (empty:
+// all valid), so that what is masked does not move the threshold.
+cv::Mat1f BlockMedians(const ImageF& magnitude, const cv::Mat& mask, int block_size) {
+  const auto usable = [&mask](int y, int x) {
+    if (mask.empty()) return true;
+    const int y0 = std::max(0, y - 1), y1 = std::min(mask.rows - 1, y + 1);
+    const int x0 = std::max(0, x - 1), x1 = std::min(mask.cols - 1, x + 1);
+    return mask.at<uint8_t>(y, x) != 0 && mask.at<uint8_t>(y0, x) != 0 && mask.at<uint8_t>(y1, x) != 0 &&
+           mask.at<uint8_t>(y, x0) != 0 && mask.at<uint8_t>(y, x1) != 0;
+  };
   const int bw = (magnitude.cols + block_size - 1) / block_size, bh = (magnitude.rows + block_size - 1) / block_size;
   cv::Mat1f medians(bh, bw);
   std::vector<float> values, scratch;
@@ -21,8 +30,8 @@ cv::Mat1f BlockMedians(const ImageF& magnitude, int block_size) {
       values.clear();
       for (int y = by * block_size; y < std::min(magnitude.rows, (by + 1) * block_size); ++y)
         for (int x = bx * block_size; x < std::min(magnitude.cols, (bx + 1) * block_size); ++x)
-          values.push_back(magnitude(y, x));
-      medians(by, bx) = MedianOfNonNegative(values, &scratch);
+          if (usable(y, x)) values.push_back(magnitude(y, x));
+      medians(by, bx) = values.empty() ? 0.0f : MedianOfNonNegative(values, &scratch);
     }
   }
   return medians;
@@ -33,9 +42,10 @@ struct Candidate {
   double depth, gradient;
 };
 
-// Candidates of one camera that pass the gradient, saturation and depth
-// consistency tests.
-std::vector<Candidate> FindCandidates(const ImageF& image, const std::vector<LidarProjection>& projections,
+// Candidates of one camera that pass the gradient, saturation, mask and depth
+// consistency tests (`mask` empty: every pixel valid).
+std::vector<Candidate> FindCandidates(const ImageF& image, const cv::Mat& mask,
+                                      const std::vector<LidarProjection>& projections,
                                       const SelectionOptions& options) {
   std::vector<Candidate> out;
   if (image.empty() || projections.empty()) return out;
@@ -48,7 +58,7 @@ std::vector<Candidate> FindCandidates(const ImageF& image, const std::vector<Lid
       const double dx = gx(y, x), dy = gy(y, x);
       magnitude(y, x) = static_cast<float>(std::sqrt(dx * dx + dy * dy));
     }
-  const cv::Mat1f medians = BlockMedians(magnitude, options.block_size);
+  const cv::Mat1f medians = BlockMedians(magnitude, mask, options.block_size);
   const ImageSampler sample_gradient(magnitude);
 
   // Buckets of projections for the neighbourhood test.
@@ -66,11 +76,15 @@ std::vector<Candidate> FindCandidates(const ImageF& image, const std::vector<Lid
     const double threshold = medians(static_cast<int>(v) / options.block_size, static_cast<int>(u) / options.block_size) +
                              options.gradient_offset;
     if (g < threshold) continue;
-    bool saturated = false;
-    for (int dy = -2; dy <= 2 && !saturated; ++dy)
-      for (int dx = -2; dx <= 2 && !saturated; ++dx)
-        saturated = image(static_cast<int>(v) + dy, static_cast<int>(u) + dx) >= options.saturation;
-    if (saturated) continue;
+    // The pattern's neighbourhood must be unsaturated and inside the mask (the
+    // edge of a masked region is a strong gradient that moves with the rig).
+    bool unusable = false;
+    for (int dy = -2; dy <= 2 && !unusable; ++dy)
+      for (int dx = -2; dx <= 2 && !unusable; ++dx) {
+        const int y = static_cast<int>(v) + dy, x = static_cast<int>(u) + dx;
+        unusable = image(y, x) >= options.saturation || (!mask.empty() && mask.at<uint8_t>(y, x) == 0);
+      }
+    if (unusable) continue;
     double lo = p.depth, hi = p.depth;
     int neighbours = 0;
     const int bx = buckets.CellX(u), by = buckets.CellY(v);
@@ -163,7 +177,7 @@ std::vector<DepthPoint> SelectPoints(const std::vector<ImageF>& images, const Ri
   std::vector<std::vector<Candidate>> candidates(n);
   std::vector<int> counts(n);
   for (int c = 0; c < n; ++c) {
-    candidates[c] = FindCandidates(c < static_cast<int>(images.size()) ? images[c] : ImageF(),
+    candidates[c] = FindCandidates(c < static_cast<int>(images.size()) ? images[c] : ImageF(), rig.cameras[c].mask,
                                    projections[c], options);
     counts[c] = static_cast<int>(candidates[c].size());
   }
