@@ -28,4 +28,9 @@ if(Python3_Interpreter_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/test/python/test_pandaset_to_pdlvo.py
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(pandaset_to_pdlvo_py PROPERTIES ENVIRONMENT "PDLVO_SHARED_DIR=${PDLVO_SHARED_DIR}" TIMEOUT 300)
+  # The converted sequence tracked by pdlvo_run.
+  add_test(NAME pandaset_tracking_py
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/test/python/test_pandaset_tracking.py $<TARGET_FILE:pdlvo_run>
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(pandaset_tracking_py PROPERTIES ENVIRONMENT "PDLVO_SHARED_DIR=${PDLVO_SHARED_DIR}" TIMEOUT 300)
 endif()

@@ -33,6 +33,38 @@ std::vector<KeyframePoint> BodyPoints(const std::vector<DepthPoint>& points, con
 Odometry::Odometry(const Rig& rig, const OdometryOptions& options)
     : rig_(rig), options_(options), tracker_(rig, options.tracking), window_(rig, options.ba) {}
 
+Vector6d Odometry::MotionTo(const StampedPose& now) const {
+  if (recent_poses_.empty()) return Vector6d::Zero();
+  const StampedPose& then = recent_poses_.front();
+  const double dt = now.t - then.t;
+  if (!(dt > 0.0)) return Vector6d::Zero();
+  return SE3Log(then.T_w_b.inverse() * now.T_w_b) / dt;
+}
+
+bool Odometry::MotionShapesKeyframes(const Frame& frame) const {
+  const bool offsets = options_.compensate_time_offsets &&
+                       std::any_of(rig_.cameras.begin(), rig_.cameras.end(),
+                                   [](const RigCamera& c) { return c.time_offset_s != 0.0; });
+  return offsets || (options_.deskew_scans && frame.scan.has_time());
+}
+
+void Odometry::RemakeFirstKeyframe() {
+  const FirstKeyframe first = std::move(*first_keyframe_);
+  first_keyframe_.reset();
+  // Nothing of it has left the odometry yet: it is the only keyframe.
+  if (keyframes_.size() != 1 || keyframes_.back().index != first.frame.index) return;
+  keyframes_.clear();
+  earlier_scan_.reset();
+  FrameResult ignored;
+  const Eigen::Isometry3d T_cur_kf_last = T_cur_kf_last_;
+  const Eigen::Isometry3d velocity = velocity_;
+  const int frames_since_keyframe = frames_since_keyframe_;
+  MakeKeyframe(first.frame, first.pyramids, Eigen::Isometry3d::Identity(), twist_, true, &ignored);
+  T_cur_kf_last_ = T_cur_kf_last;
+  velocity_ = velocity;
+  frames_since_keyframe_ = frames_since_keyframe;
+}
+
 Vector6d Odometry::CaptureTwist(const Vector6d& twist) const {
   return options_.compensate_time_offsets ? twist : Vector6d::Zero();
 }
@@ -132,12 +164,17 @@ FrameResult Odometry::Process(const Frame& frame) {
     pyramids[c] = ImagePyramid();
     result.dark_cameras.push_back(c);
   }
-  const double dt = frame.timestamp - last_timestamp_;
-  last_timestamp_ = frame.timestamp;
   if (keyframe_id_ < 0) {
     // Until a frame has depth enough for the first keyframe, the frames stay
-    // at the origin, untracked; the first keyframe defines it.
+    // at the origin, untracked; the first keyframe defines it. Its motion is
+    // not known yet: where it matters (cameras triggered at other times,
+    // scans to deskew) the keyframe is made again once the next frame has
+    // been tracked.
     result.tracked = MakeKeyframe(frame, pyramids, Eigen::Isometry3d::Identity(), Vector6d::Zero(), false, &result);
+    if (result.tracked) {
+      if (MotionShapesKeyframes(frame)) first_keyframe_ = FirstKeyframe{frame, pyramids};
+      recent_poses_.push_back({frame.timestamp, Eigen::Isometry3d::Identity()});
+    }
     return result;
   }
   // Constant velocity: the last step's motion again.
@@ -152,10 +189,28 @@ FrameResult Odometry::Process(const Frame& frame) {
     last_rmse_ = result.tracking.rmse;
     tracker_.SetBrightness(result.tracking.brightness);
   }
-  const Eigen::Isometry3d T_cur_kf = result.tracked ? result.tracking.T_cur_kf : prediction;
+  Eigen::Isometry3d T_cur_kf = result.tracked ? result.tracking.T_cur_kf : prediction;
   velocity_ = T_cur_kf * T_cur_kf_last_.inverse();
-  // Constant velocity over the step: T_prev_cur = Exp(dt twist).
-  twist_ = dt > 0.0 ? Vector6d(SE3Log(velocity_.inverse()) / dt) : Vector6d::Zero();
+  twist_ = MotionTo({frame.timestamp, T_w_kf_ * T_cur_kf.inverse()});
+  if (first_keyframe_ && result.tracked && first_keyframe_->frame.index == keyframe_id_) {
+    // The first keyframe again, its cameras and scan now placed along the
+    // motion just measured, and this frame tracked against it again.
+    RemakeFirstKeyframe();
+    const TrackingResult again = tracker_.TrackWithGuesses(pyramids, TrackingGuesses(T_cur_kf), good_rmse,
+                                                           CaptureTwist(twist_));
+    result.track_ms = Millis(start);
+    if (again.success) {
+      result.tracking = again;
+      last_rmse_ = again.rmse;
+      tracker_.SetBrightness(again.brightness);
+      T_cur_kf = again.T_cur_kf;
+      velocity_ = T_cur_kf * T_cur_kf_last_.inverse();
+      twist_ = MotionTo({frame.timestamp, T_w_kf_ * T_cur_kf.inverse()});
+    }
+  }
+  first_keyframe_.reset();
+  recent_poses_.push_back({frame.timestamp, T_w_kf_ * T_cur_kf.inverse()});
+  while (recent_poses_.size() > kTwistSteps) recent_poses_.pop_front();
   T_cur_kf_last_ = T_cur_kf;
   ++frames_since_keyframe_;
   const Eigen::Isometry3d T_w_b = T_w_kf_ * T_cur_kf.inverse();

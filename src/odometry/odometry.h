@@ -5,6 +5,7 @@
 // the window of keyframes by bundle adjustment, marginalise the oldest, and
 // output T_w_body of every frame (w = body frame of the first frame).
 // Frames with missing images or scans go through: what is there is used.
+#include <deque>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -12,6 +13,7 @@
 #include "core/frame.h"
 #include "core/image_pyramid.h"
 #include "core/rig.h"
+#include "core/trajectory.h"
 #include "odometry/frontend/lidar_projection.h"
 #include "odometry/keyframe_decision.h"
 #include "odometry/frontend/point_selector.h"
@@ -121,6 +123,13 @@ class Odometry {
   // `twist` is the frame's motion (body, per second).
   bool MakeKeyframe(const Frame& frame, const std::vector<ImagePyramid>& pyramids, const Eigen::Isometry3d& T_w_b,
                     const Vector6d& twist, bool restart_window, FrameResult* result);
+  // The constant motion from the oldest of recent_poses_ to `now`.
+  Vector6d MotionTo(const StampedPose& now) const;
+  // Whether a keyframe made of this frame depends on its motion (cameras
+  // with time offsets to compensate, or a scan to deskew).
+  bool MotionShapesKeyframes(const Frame& frame) const;
+  // Makes the first keyframe again with the motion now estimated (twist_).
+  void RemakeFirstKeyframe();
   // The motion that places the cameras at their capture times: `twist`, or
   // zero without compensation.
   Vector6d CaptureTwist(const Vector6d& twist) const;
@@ -141,8 +150,13 @@ class Odometry {
   Eigen::Isometry3d T_w_kf_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d T_cur_kf_last_ = Eigen::Isometry3d::Identity();  // of the previous frame
   Eigen::Isometry3d velocity_ = Eigen::Isometry3d::Identity();       // T_cur_prev of the previous step
-  Vector6d twist_ = Vector6d::Zero();  // the previous step's motion, body frame, per second
-  double last_timestamp_ = 0.0;
+  // The body's motion (body frame, per second, T_w_b(t + dt) = T_w_b(t)
+  // Exp(dt twist)) over the last kTwistSteps frame steps: the capture times
+  // and the deskew follow it. Over one step the tracking noise, divided by
+  // 0.1 s, moved cameras by centimetres; over two it halves.
+  static constexpr std::size_t kTwistSteps = 2;
+  Vector6d twist_ = Vector6d::Zero();
+  std::deque<StampedPose> recent_poses_;  // the last kTwistSteps frames' T_w_b, oldest first
   // The newest keyframe's scan, deskewed (LiDAR frame at its time), with the
   // keyframe's frame index and pose: depth for a keyframe whose frame lost
   // its scan.
@@ -152,6 +166,13 @@ class Odometry {
     Eigen::Isometry3d T_w_b;
   };
   std::optional<EarlierScan> earlier_scan_;
+  // The first keyframe's frame, until the frame after it is tracked, when its
+  // motion shapes it (MotionShapesKeyframes).
+  struct FirstKeyframe {
+    Frame frame;
+    std::vector<ImagePyramid> pyramids;
+  };
+  std::optional<FirstKeyframe> first_keyframe_;
   std::vector<DepthPoint> keyframe_points_;  // the newest keyframe's, for its cues
   int frames_since_keyframe_ = 0;
   double last_rmse_ = 0.0;  // of the previous successful track

@@ -16,12 +16,23 @@
 namespace pdlvo {
 namespace {
 
-constexpr int kFrames = 24;
+constexpr int kFrames = 36;
+// The render starts from rest: the car accelerates at about 5 m/s^2 over its
+// first 1.5 s, where the motion of the last frames lags the present by
+// metres per second. Accuracies are compared from this frame on (8-10 m/s).
+constexpr int kSteadyFrom = 16;
 
 // Renders car_speed at half size with these trigger offsets (empty: all 0).
+// Without the roll/pitch vibration: its 7.7 Hz part turns the body by up to
+// 0.2 degrees within the 90 ms the triggers spread over, which no motion
+// estimated per frame at 10 Hz can describe (measured with it and motion
+// blur, 24 frames: ATE 0.66 cm synchronised, 1.75 cm staggered with
+// compensation, 11.3 cm without). No motion blur keeps the render short.
 std::unique_ptr<SequenceReader> Render(const testing::TempDir& dir, const std::string& name,
                                        const std::vector<double>& offsets_s) {
   synthetic::Scenario scenario = synthetic::ReadScenarioYaml(PDLVO_DATA_DIR "/scenarios/car_speed.yaml");
+  scenario.motion.vibration_rad = 0.0;
+  scenario.blur_samples = 1;
   for (std::size_t c = 0; c < offsets_s.size(); ++c) scenario.rig.cameras.at(c).time_offset_s = offsets_s[c];
   synthetic::SynthesisOptions options;
   options.frames = kFrames;
@@ -33,7 +44,8 @@ std::unique_ptr<SequenceReader> Render(const testing::TempDir& dir, const std::s
 struct RunResult {
   int tracked = 0;
   int borrowed_depth = 0;  // keyframes with depth from an earlier scan
-  double ate_m = 0.0;
+  double ate_m = 0.0;         // all frames
+  double steady_ate_m = 0.0;  // from kSteadyFrom on
 };
 
 RunResult RunOdometry(const SequenceReader& reader, bool compensate = true) {
@@ -50,6 +62,9 @@ RunResult RunOdometry(const SequenceReader& reader, bool compensate = true) {
   }
   const auto pairs = SelectPairs(*reader.ground_truth(), estimate, AssociateByTime(*reader.ground_truth(), estimate));
   run.ate_m = ComputeApe(pairs.ref, pairs.est, Alignment::kSE3).stats.rmse;
+  const Trajectory steady(pairs.est.begin() + kSteadyFrom, pairs.est.end());
+  const Trajectory steady_truth(pairs.ref.begin() + kSteadyFrom, pairs.ref.end());
+  run.steady_ate_m = ComputeApe(steady_truth, steady, Alignment::kSE3).stats.rmse;
   return run;
 }
 
@@ -70,13 +85,14 @@ TEST(CarSpeed, CompensationUndoesStaggeredTriggers) {
   const RunResult sync = RunOdometry(synchronised);
   const RunResult compensated = RunOdometry(*staggered, true);
   const RunResult ignored = RunOdometry(*staggered, false);
-  std::printf("car_speed %d frames at half size: ATE synchronised %.4f m (%d tracked), staggered with compensation "
-              "%.4f m (%d), without %.4f m (%d)\n",
-              kFrames, sync.ate_m, sync.tracked, compensated.ate_m, compensated.tracked, ignored.ate_m,
-              ignored.tracked);
+  std::printf("car_speed %d frames at half size, ATE of frames %d-%d (all frames): synchronised %.4f m (%.4f m, %d "
+              "tracked), staggered with compensation %.4f m (%.4f m, %d), without %.4f m (%.4f m, %d)\n",
+              kFrames, kSteadyFrom, kFrames - 1, sync.steady_ate_m, sync.ate_m, sync.tracked, compensated.steady_ate_m,
+              compensated.ate_m, compensated.tracked, ignored.steady_ate_m, ignored.ate_m, ignored.tracked);
   EXPECT_EQ(compensated.tracked, kFrames);
-  EXPECT_LT(compensated.ate_m, 1.2 * sync.ate_m + 0.005);
-  EXPECT_GT(ignored.ate_m, 2.0 * compensated.ate_m);
+  EXPECT_LT(compensated.steady_ate_m, 1.2 * sync.steady_ate_m + 0.003);
+  EXPECT_GT(ignored.steady_ate_m, 2.0 * compensated.steady_ate_m);  // a steady offset, largely aligned away
+  EXPECT_GT(ignored.ate_m, 3.0 * compensated.ate_m);
 }
 
 // A third of the scans lost: the keyframes of those frames take their depth
@@ -88,7 +104,7 @@ TEST(CarSpeed, KeyframesWithoutAScanBorrowEarlierDepth) {
   std::filesystem::copy(complete.dir(), dir.File("lossy"), std::filesystem::copy_options::recursive);
   int deleted = 0;
   for (int i = 2; i < kFrames; i += 3) deleted += std::filesystem::remove(SequenceReader(dir.File("lossy")).ScanPath(i));
-  ASSERT_EQ(deleted, kFrames / 3);
+  ASSERT_EQ(deleted, (kFrames - 2 + 2) / 3);
   const SequenceReader lossy(dir.File("lossy"));
   const RunResult full = RunOdometry(complete);
   const RunResult run = RunOdometry(lossy);

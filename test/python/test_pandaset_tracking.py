@@ -1,0 +1,48 @@
+#!/usr/bin/env python3
+"""The real 360-degree rig end to end: converts the first frames of the shared PandaSet piece with
+scripts/pandaset_to_pdlvo.py and runs pdlvo_run on them, asserting every frame tracked and the ATE against
+the ground truth.
+
+Usage: test_pandaset_tracking.py PDLVO_RUN  (the pdlvo_run executable; ctest passes it)
+"""
+
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+SCRIPT = os.path.join(ROOT, "scripts", "pandaset_to_pdlvo.py")
+SHARED = os.environ.get("PDLVO_SHARED_DIR") or os.path.join(ROOT, "..", "shared")
+REAL = os.path.normpath(os.path.join(SHARED, "data", "pandaset_002"))
+PDLVO_RUN = sys.argv.pop(1) if len(sys.argv) > 1 else os.path.join(ROOT, "build", "bin", "pdlvo_run")
+FRAMES = 12  # 1.2 s, the car accelerating from rest to about 2.5 m/s
+
+
+@unittest.skipUnless(os.path.isdir(REAL), f"the real PandaSet piece is not at {REAL} (see the README, Data)")
+class PandasetTracking(unittest.TestCase):
+    def test_first_frames_at_half_size_track_to_centimetres(self):
+        with tempfile.TemporaryDirectory(prefix="pdlvo_pandaset_") as tmp:
+            seq = os.path.join(tmp, "seq")
+            subprocess.run([sys.executable, SCRIPT, f"--sequence={REAL}", f"--out={seq}", "--downscale=2",
+                            f"--frames=0:{FRAMES - 1}"], check=True, stdout=subprocess.DEVNULL)
+            out = os.path.join(tmp, "out")
+            run = subprocess.run([PDLVO_RUN, f"--sequence={seq}", f"--out={out}"], capture_output=True, text=True)
+            self.assertEqual(run.returncode, 0, run.stderr)
+            with open(os.path.join(out, "metrics.json")) as f:
+                metrics = json.load(f)
+            print(f"PandaSet frames 0-{FRAMES - 1} at half size: {metrics['tracked_frames']}/{metrics['frames']} "
+                  f"tracked, ATE {metrics['ate_rmse_m']:.4f} m ({metrics['ate_percent']:.2f}% of "
+                  f"{metrics['gt_path_length_m']:.2f} m)")
+            self.assertEqual(metrics["frames"], FRAMES)
+            self.assertEqual(metrics["tracked_frames"], FRAMES)
+            self.assertLess(metrics["ate_rmse_m"], 0.03)
+            # The LiDAR gives the scale: the path is not shrunk or stretched.
+            estimated = metrics["path_length_m"]
+            self.assertLess(abs(estimated - metrics["gt_path_length_m"]), 0.05 * metrics["gt_path_length_m"])
+
+
+if __name__ == "__main__":
+    unittest.main()
