@@ -14,7 +14,8 @@ mkdir -p "$work"
 metric() { python3 -c "import json,sys; m=json.load(open(sys.argv[1])); print(sys.argv[2] % tuple(m[k] for k in sys.argv[3:]))" "$@"; }
 cell() {  # ATE m (%) and the frames tracked of one run, or "failed"
   if [[ -f "$1/metrics.json" ]]; then
-    metric "$1/metrics.json" "%.4f (%.2f%%), %d/%d" ate_rmse_m ate_percent tracked_frames frames
+    python3 -c "import json,sys; m=json.load(open(sys.argv[1])); t='%d/%d' % (m['tracked_frames'], m['frames']);
+print('%.4f (%.2f%%), %s' % (m['ate_rmse_m'], m['ate_percent'], t) if 'ate_rmse_m' in m else 'no ATE, ' + t)" "$1/metrics.json"
   else
     echo failed
   fi

@@ -102,11 +102,11 @@ int main(int argc, char** argv) {
       if (frame.scan.size() == 0) {
         std::fprintf(stderr, "\rpdlvo_lidar_odometry: frame %d: no scan; its pose is the constant-velocity prediction\n",
                      frame.index);
-        r = odometry.Predict();
+        r = odometry.Predict(frame.timestamp);
         ++predicted;
       } else {
         try {
-          r = odometry.Process(frame.scan);
+          r = odometry.Process(frame.scan, frame.timestamp);
         } catch (const pdlvo::InputError& e) {
           throw pdlvo::InputError(dataset->dir() + ": frame " + std::to_string(frame.index) + ": " + e.what());
         }

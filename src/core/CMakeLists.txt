@@ -10,6 +10,7 @@ add_library(pdlvo_core
   file_bytes.cc
   image.cc
   image_pyramid.cc
+  lidar_deskew.cc
   lidar_scan_io.cc
   sequence.cc
   dataset.cc

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/errors.h"
+#include "core/lidar_deskew.h"
 #include "core/lidar_scan.h"
 #include "core/se3.h"
 
@@ -126,6 +127,7 @@ struct LidarOdometry::State {
   Cloud::Ptr map;                          // their union, voxel-filtered: the registration target
   Eigen::Isometry3d T_w_last_keyframe = Eigen::Isometry3d::Identity();
   std::vector<Eigen::Isometry3d> poses;    // T_w_b of every scan so far
+  std::vector<double> times;               // their timestamps
 
   void AddKeyframe(const Cloud& scan_body, const Eigen::Isometry3d& T_w_b) {
     auto scan_world = std::make_shared<Cloud>();
@@ -143,6 +145,20 @@ struct LidarOdometry::State {
     const Eigen::Isometry3d motion = T_w_last_keyframe.inverse() * T_w_b;
     return motion.translation().norm() > options.keyframe_m ||
            Eigen::AngleAxisd(motion.rotation()).angle() > options.keyframe_deg * kRadiansPerDegree;
+  }
+
+  void AddPose(const Eigen::Isometry3d& T_w_b, double timestamp) {
+    poses.push_back(T_w_b);
+    times.push_back(timestamp);
+  }
+
+  // The LiDAR's velocity over the last step (its frame, per second; zero
+  // before two poses).
+  Vector6d LidarTwist() const {
+    const std::size_t n = poses.size();
+    if (n < 2 || !(times[n - 1] > times[n - 2])) return Vector6d::Zero();
+    const Eigen::Isometry3d step = (poses[n - 2] * T_body_lidar).inverse() * (poses[n - 1] * T_body_lidar);
+    return SE3Log(step) / (times[n - 1] - times[n - 2]);
   }
 
   // The last motion repeated (identity motion while there is only one pose).
@@ -163,9 +179,10 @@ LidarOdometry::LidarOdometry(const Eigen::Isometry3d& T_body_lidar, const LidarO
 
 LidarOdometry::~LidarOdometry() = default;
 
-LidarFrameResult LidarOdometry::Process(const LidarScan& scan) {
+LidarFrameResult LidarOdometry::Process(const LidarScan& scan, double timestamp) {
   State& s = *state_;
-  const Cloud::Ptr scan_body = PrepareScan(scan, s.T_body_lidar, s.options);
+  const Cloud::Ptr scan_body = PrepareScan(scan.has_time() ? DeskewScan(scan, s.LidarTwist()) : scan,
+                                           s.T_body_lidar, s.options);
   LidarFrameResult result;
   result.scan_points = static_cast<int>(scan_body->size());
   if (result.scan_points < kMinScanPoints)
@@ -173,7 +190,7 @@ LidarFrameResult LidarOdometry::Process(const LidarScan& scan) {
                      std::to_string(scan.size()) + " points after range cropping and voxel filtering (at least " +
                      std::to_string(kMinScanPoints) + " are needed)");
   if (s.poses.empty()) {
-    s.poses.push_back(Eigen::Isometry3d::Identity());
+    s.AddPose(Eigen::Isometry3d::Identity(), timestamp);
     s.AddKeyframe(*scan_body, s.poses.back());
     result.keyframe = true;
     result.map_points = static_cast<int>(s.map->size());
@@ -192,7 +209,7 @@ LidarFrameResult LidarOdometry::Process(const LidarScan& scan) {
   } else {
     result.T_w_b = guess;
   }
-  s.poses.push_back(result.T_w_b);
+  s.AddPose(result.T_w_b, timestamp);
   if (s.IsNewKeyframe(result.T_w_b)) {
     s.AddKeyframe(*scan_body, result.T_w_b);
     result.keyframe = true;
@@ -200,14 +217,14 @@ LidarFrameResult LidarOdometry::Process(const LidarScan& scan) {
   return result;
 }
 
-LidarFrameResult LidarOdometry::Predict() {
+LidarFrameResult LidarOdometry::Predict(double timestamp) {
   State& s = *state_;
   LidarFrameResult result;
   result.converged = false;
   if (!s.poses.empty()) {
     result.T_w_b = s.ConstantVelocityGuess();
     result.map_points = static_cast<int>(s.map->size());
-    s.poses.push_back(result.T_w_b);
+    s.AddPose(result.T_w_b, timestamp);
   }
   return result;
 }

@@ -55,13 +55,15 @@ class LidarOdometry {
   LidarOdometry(const LidarOdometry&) = delete;
   LidarOdometry& operator=(const LidarOdometry&) = delete;
 
-  // Registers the next scan (in the LiDAR frame). Raises InputError when the
-  // scan keeps fewer than kMinScanPoints points after filtering.
-  LidarFrameResult Process(const LidarScan& scan);
+  // Registers the next scan (in the LiDAR frame) of the frame at `timestamp`
+  // (seconds). A scan with per-point times is first deskewed along the
+  // constant velocity of the last two poses. Raises InputError when the scan
+  // keeps fewer than kMinScanPoints points after filtering.
+  LidarFrameResult Process(const LidarScan& scan, double timestamp);
 
   // A frame without a scan: the constant-velocity prediction, which the
   // motion then goes on from (before the first scan: the origin, not kept).
-  LidarFrameResult Predict();
+  LidarFrameResult Predict(double timestamp);
 
   static constexpr int kMinScanPoints = 100;
 

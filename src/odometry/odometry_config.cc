@@ -96,6 +96,7 @@ void ReadSelection(StrictYamlMap& map, SelectionOptions* o) {
   o->gradient_offset = map.GetDoubleInRange("gradient_offset", o->gradient_offset, 0.0, kInf);
   o->block_size = map.GetIntInRange("block_size", o->block_size, 1, kIntMax);
   o->neighbour_radius_px = map.GetDoubleInRange("neighbour_radius_px", o->neighbour_radius_px, 0.0, kInf);
+  o->neighbour_spacings = map.GetDoubleInRange("neighbour_spacings", o->neighbour_spacings, 0.0, kInf);
   o->min_neighbours = map.GetIntInRange("min_neighbours", o->min_neighbours, 0, kIntMax);
   o->max_relative_spread = map.GetDoubleInRange("max_relative_spread", o->max_relative_spread, 0.0, kInf);
   // The selection reads a 5x5 neighbourhood, the 8-pixel pattern reaches 2 pixels out.
@@ -197,6 +198,7 @@ void WriteSelection(const SelectionOptions& o, YAML::Emitter& out) {
   Put(out, "gradient_offset", o.gradient_offset);
   Put(out, "block_size", o.block_size);
   Put(out, "neighbour_radius_px", o.neighbour_radius_px);
+  Put(out, "neighbour_spacings", o.neighbour_spacings);
   Put(out, "min_neighbours", o.min_neighbours);
   Put(out, "max_relative_spread", o.max_relative_spread);
   Put(out, "border_px", o.border_px);

@@ -57,7 +57,7 @@ Trajectory RunOdometry(const LidarOdometryOptions& options, int frames) {
   Trajectory estimate;
   for (int i = 0; i < frames; ++i) {
     const Frame frame = reader.ReadFrame(i);
-    estimate.push_back({frame.timestamp, odometry.Process(frame.scan).T_w_b});
+    estimate.push_back({frame.timestamp, odometry.Process(frame.scan, frame.timestamp).T_w_b});
   }
   return estimate;
 }
@@ -112,8 +112,8 @@ void ExpectRecoversKnownMotion(RegistrationMethod method) {
   LidarOdometryOptions options;
   options.method = method;
   LidarOdometry odometry(T_body_lidar, options);
-  odometry.Process(scan);
-  const LidarFrameResult r = odometry.Process(moved);
+  odometry.Process(scan, 0.0);
+  const LidarFrameResult r = odometry.Process(moved, 0.1);
   const Eigen::Isometry3d error = T_b0_b1.inverse() * r.T_w_b;
   EXPECT_LT(error.translation().norm(), 0.01) << r.T_w_b.matrix();
   EXPECT_LT(Eigen::AngleAxisd(error.rotation()).angle(), 0.1 * M_PI / 180.0);
@@ -136,7 +136,7 @@ TEST(LidarOdometry, RejectsBadOptionsAndEmptyScans) {
   EXPECT_THROW(LidarOdometry(Eigen::Isometry3d::Identity(), options), InputError);
   EXPECT_THROW(ParseRegistrationMethod("icp", "--method"), InputError);
   LidarOdometry odometry(Eigen::Isometry3d::Identity(), LidarOdometryOptions());
-  EXPECT_THROW(odometry.Process(LidarScan()), InputError);
+  EXPECT_THROW(odometry.Process(LidarScan(), 0.0), InputError);
 }
 
 std::string ReadText(const std::string& path) {

@@ -4,6 +4,7 @@
 // image and its mask, and not hidden behind a nearer surface.
 #include <vector>
 
+#include "core/lidar_deskew.h"
 #include "core/lidar_scan.h"
 #include "core/rig.h"
 #include "core/se3.h"
@@ -30,13 +31,6 @@ struct ProjectionOptions {
   double occlusion_ratio = 0.1;
 };
 
-// Constant-velocity deskew: a point measured at time t (relative to the frame
-// time) is moved by Exp(t * twist) into the sensor frame at the frame time,
-// where twist = [v; w] is the sensor's velocity in its own frame (right
-// perturbation, DESIGN.md 3); times are rounded to 20 us. Scans without
-// per-point times are returned as they are.
-LidarScan DeskewScan(const LidarScan& scan, const Vector6d& twist_lidar);
-
 // Per camera, the projections of the scan that survive the tests above,
 // ordered by point index. NaN points are skipped.
 std::vector<std::vector<LidarProjection>> ProjectScan(const LidarScan& scan, const Rig& rig,
@@ -49,8 +43,5 @@ std::vector<std::vector<LidarProjection>> ProjectScan(const LidarScan& scan, con
                                                       const std::vector<Eigen::Isometry3d>& T_cam_body,
                                                       const ProjectionOptions& options);
 
-// The body's twist carried into the LiDAR frame (Ad(T_lidar_body) twist): the
-// motion DeskewScan needs.
-Vector6d LidarTwist(const Rig& rig, const Vector6d& twist_body);
 
 }  // namespace pdlvo

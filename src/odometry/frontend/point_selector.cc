@@ -37,6 +37,31 @@ cv::Mat1f BlockMedians(const ImageF& magnitude, const cv::Mat& mask, int block_s
   return medians;
 }
 
+// The median distance (pixels) from a projection to its nearest other one,
+// over an even sample of at most 500 projections; searched within 32 pixels
+// (32 where none is nearer).
+double MedianProjectionSpacing(const std::vector<LidarProjection>& projections, int width, int height) {
+  constexpr int kCell = 32;
+  constexpr int kSample = 500;
+  if (projections.size() < 2) return kCell;
+  const PixelBuckets buckets(width, height, kCell, static_cast<int>(projections.size()),
+                             [&projections](int k) { return projections[k].pixel; });
+  const int step = std::max<int>(1, static_cast<int>(projections.size()) / kSample);
+  std::vector<double> nearest;
+  for (int k = 0; k < static_cast<int>(projections.size()); k += step) {
+    const Eigen::Vector2d& p = projections[k].pixel;
+    double best = kCell * kCell;
+    const int bx = buckets.CellX(p.x()), by = buckets.CellY(p.y());
+    for (int y = std::max(0, by - 1); y <= std::min(buckets.grid_height() - 1, by + 1); ++y)
+      for (int x = std::max(0, bx - 1); x <= std::min(buckets.grid_width() - 1, bx + 1); ++x)
+        for (const int* j = buckets.begin(x, y); j != buckets.end(x, y); ++j)
+          if (*j != k) best = std::min(best, (projections[*j].pixel - p).squaredNorm());
+    nearest.push_back(std::sqrt(best));
+  }
+  std::nth_element(nearest.begin(), nearest.begin() + nearest.size() / 2, nearest.end());
+  return nearest[nearest.size() / 2];
+}
+
 struct Candidate {
   Eigen::Vector2d pixel;
   double depth, gradient;
@@ -61,8 +86,11 @@ std::vector<Candidate> FindCandidates(const ImageF& image, const cv::Mat& mask,
   const cv::Mat1f medians = BlockMedians(magnitude, mask, options.block_size);
   const ImageSampler sample_gradient(magnitude);
 
-  // Buckets of projections for the neighbourhood test.
-  const double r = options.neighbour_radius_px;
+  // Buckets of projections for the neighbourhood test, whose radius grows
+  // where the scan is sparse in this image (a narrow lens sees the LiDAR's
+  // rings and firings many pixels apart).
+  const double r = std::max(options.neighbour_radius_px,
+                            options.neighbour_spacings * MedianProjectionSpacing(projections, image.cols, image.rows));
   const int cell = std::max(1, static_cast<int>(std::ceil(r)));
   const PixelBuckets buckets(image.cols, image.rows, cell, static_cast<int>(projections.size()),
                              [&projections](int k) { return projections[k].pixel; });

@@ -24,6 +24,11 @@ struct SelectionOptions {
   double gradient_offset = 7.0;       // threshold = block median + offset (intensity / pixel)
   int block_size = 32;                // pixels, for the median
   double neighbour_radius_px = 4.0;   // LiDAR neighbours that must agree on the depth
+  // ... within at least this many times the median spacing of the camera's
+  // LiDAR projections, where that is larger: PandaSet's narrow front camera
+  // at 1920x1080 sees the Pandar64's points 6-7 pixels apart, and within
+  // 4 pixels no point had two neighbours.
+  double neighbour_spacings = 1.5;
   int min_neighbours = 2;
   // (max - min) / min depth of the neighbourhood. Measured (README): 0.02
   // keeps a tenth of the points, 0.2 lets 3.6% outliers through on campus_day.
