@@ -38,10 +38,10 @@ cv::Mat1f BlockMedians(const ImageF& magnitude, const cv::Mat& mask, int block_s
 }
 
 // The median distance (pixels) from a projection to its nearest other one,
-// over an even sample of at most 500 projections; searched within 32 pixels
-// (32 where none is nearer).
+// over an even sample of at most 500 projections; searched within 12 pixels
+// (12 where none is nearer), which keeps the search cheap in dense images.
 double MedianProjectionSpacing(const std::vector<LidarProjection>& projections, int width, int height) {
-  constexpr int kCell = 32;
+  constexpr int kCell = 12;
   constexpr int kSample = 500;
   if (projections.size() < 2) return kCell;
   const PixelBuckets buckets(width, height, kCell, static_cast<int>(projections.size()),
