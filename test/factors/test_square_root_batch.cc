@@ -95,6 +95,52 @@ TEST(SquareRootBatch, TrackingSystemEqualsOneBlockPerObservationForEveryLoss) {
   }
 }
 
+// A loss that grows faster than the square (rho'' > 0): none of the factory's
+// does, and with it Ceres' corrector takes its curvature branch. With
+// `report_curvature` false it claims rho'' = 0 (same rho and rho').
+class SteepeningLoss final : public ceres::LossFunction {
+ public:
+  explicit SteepeningLoss(bool report_curvature) : report_curvature_(report_curvature) {}
+  void Evaluate(double s, double rho[3]) const override {
+    constexpr double c = 1e-4;
+    rho[0] = s + c * s * s;
+    rho[1] = 1.0 + 2.0 * c * s;
+    rho[2] = report_curvature_ ? 2.0 * c : 0.0;
+  }
+
+ private:
+  bool report_curvature_;
+};
+
+TEST(SquareRootBatch, CurvatureOfTheLossIsCorrectedAsCeresDoes) {
+  const TestScene scene;
+  std::mt19937 rng(8);
+  const Eigen::Isometry3d T = RandomMotion(rng);
+  const auto observations = Observations(rng, scene, T, 40);
+  const auto x0 = PoseToVector(T * SE3Exp((Vector6d() << 0.02, -0.01, 0.01, 0.003, 0.002, -0.004).finished()));
+  SteepeningLoss loss(true), flat(false);
+  PoseManifold manifold;
+  const auto per_block_system = [&](ceres::LossFunction* l) {
+    auto x = x0;
+    ceres::Problem problem(NotOwning());
+    problem.AddParameterBlock(x.data(), 7, &manifold);
+    for (const auto& obs : observations) problem.AddResidualBlock(MakeTrackingFactor<8>(obs).release(), l, x.data());
+    return Evaluate(problem);
+  };
+  auto y = x0;
+  ceres::Problem batched(NotOwning());
+  batched.AddParameterBlock(y.data(), 7, &manifold);
+  batched.AddResidualBlock(
+      new SquareRootBatch<TrackingResidual<8>>(
+          std::vector<TrackingResidual<8>>(observations.begin(), observations.end()), &loss),
+      nullptr, y.data());
+  const System a = per_block_system(&loss), b = Evaluate(batched);
+  ExpectSameSystem(a, b, "steepening loss");
+  // The curvature matters for these residuals: ignoring it changes the
+  // Gauss-Newton matrix far beyond the tolerance above.
+  EXPECT_GT((per_block_system(&flat).H - a.H).norm(), 1e-3 * a.H.norm());
+}
+
 // The BA form, with the host pose held constant as the gauge keyframe is:
 // the batch must serve the free block alone.
 TEST(SquareRootBatch, BASystemEqualsOneBlockPerObservationAlsoWithAConstantBlock) {

@@ -70,29 +70,49 @@ int CountKeyframes(const std::vector<FrameResult>& results) {
   return keyframes;
 }
 
-TEST(Odometry, KeyframesComeExactlyWhenTheCriteriaSaySo) {
+std::vector<int> KeyframeIndices(const std::vector<FrameResult>& results) {
+  std::vector<int> indices;
+  for (const FrameResult& r : results)
+    if (r.keyframe) indices.push_back(r.index);
+  return indices;
+}
+
+// Each criterion alone, in cases whose keyframes are known without the rule's
+// code: only the gap (every third frame), a flow weight no motion stays under
+// (every frame), the default rule (keyframes by the flow, sooner when the
+// flow weighs more).
+TEST(Odometry, KeyframesFollowEachCriterion) {
   const Rendered& r = Campus();
-  const OdometryOptions options;
-  const std::vector<FrameResult> results = r.Results(20, options);
-  ASSERT_TRUE(results[0].keyframe);
-  EXPECT_FALSE(results[0].cues.has_value());  // the first keyframe has none to compare with
-  int last_keyframe = 0, by_flow = 0;
+  OdometryOptions gap_only;
+  gap_only.keyframe.flow_t_weight = gap_only.keyframe.flow_rt_weight = gap_only.keyframe.brightness_weight = 0.0;
+  gap_only.keyframe.min_visible_fraction = gap_only.keyframe.min_inlier_fraction = 0.0;
+  gap_only.keyframe.max_gap = 3;
+  const std::vector<FrameResult> by_gap = r.Results(13, gap_only);
+  EXPECT_EQ(KeyframeIndices(by_gap), (std::vector<int>{0, 3, 6, 9, 12}));
+  EXPECT_FALSE(by_gap[0].cues.has_value());  // the first keyframe has none to compare with
+
+  OdometryOptions eager_flow = gap_only;
+  eager_flow.keyframe.flow_t_weight = 1e6;  // any translation is a keyframe's worth
+  EXPECT_EQ(KeyframeIndices(r.Results(6, eager_flow)), (std::vector<int>{0, 1, 2, 3, 4, 5}));
+
+  const OdometryOptions defaults;
+  const std::vector<FrameResult> results = r.Results(20, defaults);
+  int last_keyframe = 0, before_the_gap = 0;
   for (std::size_t i = 1; i < results.size(); ++i) {
     const FrameResult& f = results[i];
     ASSERT_TRUE(f.tracked) << i;
-    const int gap = static_cast<int>(i) - last_keyframe;
     ASSERT_TRUE(f.cues.has_value()) << i;
-    EXPECT_EQ(f.keyframe, NeedsKeyframe(*f.cues, f.tracking.inlier_fraction, gap, options.keyframe)) << i;
     // The view drifts away from the keyframe's: the flow grows between keyframes.
-    if (gap > 1) {
+    if (static_cast<int>(i) - last_keyframe > 1) {
       EXPECT_GT(f.cues->flow_t, results[i - 1].cues->flow_t) << i;
     }
-    by_flow += f.keyframe && KeyframeScore(*f.cues, options.keyframe) > 1.0;
-    if (f.keyframe) last_keyframe = static_cast<int>(i);
+    if (f.keyframe) {
+      before_the_gap += static_cast<int>(i) - last_keyframe < defaults.keyframe.max_gap;
+      last_keyframe = static_cast<int>(i);
+    }
   }
-  EXPECT_GE(by_flow, 2);
-  // Weighing the flow more makes keyframes come sooner.
-  OdometryOptions eager = options;
+  EXPECT_GE(before_the_gap, 2);  // the flow, not the gap, made them
+  OdometryOptions eager = defaults;
   eager.keyframe.flow_t_weight *= 2.0;
   EXPECT_GT(CountKeyframes(r.Results(20, eager)), CountKeyframes(results));
 }

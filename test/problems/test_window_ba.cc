@@ -136,32 +136,15 @@ TEST(WindowBA, AutomaticDerivativesSolveLikeAnalytic) {
   }
 }
 
-// DSO's rule: never the newest two; a keyframe that no longer sees what the
-// newest sees leaves first; otherwise the largest distance score.
-TEST(WindowBA, KeyframeToMarginalizeFollowsDSO) {
+// A keyframe that no longer sees what the newest sees leaves first.
+TEST(WindowBA, AKeyframeThatLooksAwayLeavesFirst) {
   const Window& w = TheWindow();
   WindowBA ba = w.Make(0.0, 0.0, 1);
   const int n = static_cast<int>(ba.keyframes().size());
   ASSERT_EQ(n, 6);
   // The keyframes 2 frames apart overlap heavily with the newest.
   for (int i = 0; i < n - 1; ++i) EXPECT_GT(ba.OverlapWithNewest(i), 0.3) << "keyframe " << i;
-  // The score, computed here from its definition.
-  std::vector<Eigen::Vector3d> p;
-  for (const WindowKeyframe& k : ba.keyframes()) p.push_back(PoseFromArray(k.T_w_b.data()).translation());
-  int expected = -1;
-  double best = -1.0;
-  for (int i = 0; i < n - 2; ++i) {
-    double sum = 0.0;
-    for (int j = 0; j < n - 2; ++j)
-      if (j != i) sum += 1.0 / ((p[i] - p[j]).norm() + 0.01);
-    const double score = std::sqrt((p[i] - p[n - 1]).norm()) * sum;
-    if (score > best) {
-      best = score;
-      expected = i;
-    }
-  }
-  EXPECT_EQ(ba.KeyframeToMarginalize(), ba.keyframes()[expected].id);
-  ASSERT_NE(expected, 2);  // so that the case below tests the overlap rule
+  ASSERT_NE(ba.KeyframeToMarginalize(), ba.keyframes()[2].id);  // so that the case below tests the overlap rule
   // Turn keyframe 2 around (it no longer sees the newest's view): it leaves
   // first, though it is neither the oldest nor the best scored.
   WindowKeyframe* turned = ba.keyframe(ba.keyframes()[2].id);
@@ -169,6 +152,38 @@ TEST(WindowBA, KeyframeToMarginalizeFollowsDSO) {
   turned->T_w_b = PoseToVector(T * MakeIsometry(SO3ExpQuaternion(Eigen::Vector3d(0, 0, M_PI)), Eigen::Vector3d::Zero()));
   EXPECT_LT(ba.OverlapWithNewest(2), 0.05);
   EXPECT_EQ(ba.KeyframeToMarginalize(), ba.keyframes()[2].id);
+}
+
+// A window of one camera looking along body z at a wall of points 20 m away,
+// keyframes moved sideways to positions `x` (all see what the newest sees).
+WindowBA WindowAt(const std::vector<double>& x) {
+  Rig rig;
+  RigCamera camera;
+  camera.intrinsics = PinholeCamera{160, 120, 100.0, 100.0, 79.5, 59.5};
+  rig.cameras.push_back(camera);
+  WindowBA ba(rig, WindowBAOptions());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    WindowKeyframe k;
+    k.id = static_cast<int>(i);
+    k.T_w_b = PoseToVector(MakeIsometry(Eigen::Quaterniond::Identity(), Eigen::Vector3d(x[i], 0.0, 0.0)));
+    k.pyramids = {ImagePyramid(ImageF(120, 160, 100.0f), 1)};
+    for (int v = 20; v < 100; v += 10)
+      for (int u = 40; u < 120; u += 10) k.points.push_back({0, Eigen::Vector2d(u, v), 20.0, 10.0, DepthSource::kLidarPoint});
+    ba.AddKeyframe(std::move(k));
+  }
+  return ba;
+}
+
+// DSO's distance rule keeps the window spread out with its keyframes near the
+// newest: of two keyframes at nearly one spot one leaves (the one farther
+// from the newest); of evenly spaced ones, one between two neighbours rather
+// than the oldest; never one of the newest two.
+TEST(WindowBA, TheDistanceRuleKeepsTheWindowSpread) {
+  EXPECT_EQ(WindowAt({0, 2, 2.05, 4, 5, 6}).KeyframeToMarginalize(), 1);
+  EXPECT_EQ(WindowAt({0, 1, 2, 3, 4, 5}).KeyframeToMarginalize(), 1);
+  const int leaving = WindowAt({0, 1, 2, 3, 5.99, 6}).KeyframeToMarginalize();
+  EXPECT_LT(leaving, 4);
+  for (int i = 0; i < 6; ++i) EXPECT_GT(WindowAt({0, 1, 2, 3, 4, 5}).OverlapWithNewest(i), 0.5);
 }
 
 // Gauss-Newton step of H dx = -g with the oldest keyframe (the gauge) fixed.
