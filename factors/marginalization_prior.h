@@ -1,5 +1,5 @@
 #pragma once
-// The linear prior a marginalised keyframe leaves behind (DESIGN.md 4.4):
+// The linear prior a marginalised keyframe leaves behind (docs/design.md 4.4):
 //
 //   r(x) = r0 + J0 * (x (-) x0),   J0 = S^1/2 V^T,   r0 = S^-1/2 V^T g,
 //

@@ -1,5 +1,5 @@
 #pragma once
-// Photometric cost functions (DESIGN.md 4.1), parameterised only by body poses
+// Photometric cost functions (docs/design.md 4.1), parameterised only by body poses
 // stored as [tx ty tz qx qy qz qw] on the PoseManifold.
 //
 // Tracking: one block x = T_cur_kf;  p_bf = x * p_bk.

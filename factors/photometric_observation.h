@@ -1,6 +1,6 @@
 #pragma once
 // The fixed data of one photometric residual block and the residual itself
-// (DESIGN.md 4.1), shared by the automatic and the analytic cost functions.
+// (docs/design.md 4.1), shared by the automatic and the analytic cost functions.
 //
 // A point of host camera j (pixel u at level 0, LiDAR depth d) is
 //   p_cj = d K_j^-1 [u; 1],   p_bk = T_b_cj p_cj   (in the host body frame),

@@ -1,5 +1,5 @@
 #pragma once
-// Brightness compensation between a host and a target image (DESIGN.md 4.3):
+// Brightness compensation between a host and a target image (docs/design.md 4.2):
 // target ~ a * host + b, estimated in closed form by robustly weighted least
 // squares over the current inliers' pattern intensities.
 #include <vector>

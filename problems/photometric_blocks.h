@@ -1,5 +1,5 @@
 #pragma once
-// The photometric blocks both problems are made of (DESIGN.md 4.1-4.3): the
+// The photometric blocks both problems are made of (docs/design.md 4.1-4.3): the
 // one place that decides which (host point, target camera) blocks exist at a
 // pose estimate, what brightness each pair of views shares, which blocks are
 // outliers, and how the blocks reach a ceres::Problem.

@@ -1,7 +1,7 @@
 #pragma once
 // Sliding-window bundle adjustment over keyframe body poses with same-camera
 // photometric residuals (paper Eq. 6-8) and a marginalisation prior
-// (DESIGN.md 4.4).
+// (docs/design.md 4.4).
 //
 // Residuals: for every ordered pair (s, l), s != l, every point hosted in
 // keyframe s camera j that projects into keyframe l camera j (inside, in

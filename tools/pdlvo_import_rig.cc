@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
                            "pdlvo_import_rig --ncamera=FILE [--cameras=1,2,3,4,5] [--T_body_lidar=16 numbers] --out=rig.yaml\n"
                            "pdlvo_import_rig --kalibr=camchain.yaml [--T_cam0_lidar=FILE|\"16 numbers\"] "
                            "[--T_body_cam0=...] --out=rig.yaml\n"
-                           "Converts a camera-rig calibration into pdlvo's rig.yaml (DESIGN.md 5.1).",
+                           "Converts a camera-rig calibration into pdlvo's rig.yaml (docs/design.md 5).",
                            __FILE__);
   return pdlvo::tools::RunTool("pdlvo_import_rig", [] {
     if (FLAGS_ncamera.empty() == FLAGS_kalibr.empty())

@@ -24,7 +24,7 @@ DEFINE_string(camera_time_offsets_ms, "",
               "Trigger time of each camera relative to the frame time, in ms, comma-separated, one per rig camera\n"
               "(e.g. -10,-30,-50,-70,-90, as cameras fired while a LiDAR sweeps past them). Each camera's image is\n"
               "rendered at its own time and rig.yaml records the offsets (time_offset_s). Default: the rig's.");
-DEFINE_string(format, "pdlvo", "Output layout: 'pdlvo' (DESIGN.md 5.1) or 'nclt' (the NCLT dataset layout, session =\n"
+DEFINE_string(format, "pdlvo", "Output layout: 'pdlvo' (docs/design.md 5) or 'nclt' (the NCLT dataset layout, session =\n"
                                "scenario name; see src/synthetic/nclt_writer.h for its conventions).");
 
 int main(int argc, char** argv) {

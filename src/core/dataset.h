@@ -1,7 +1,7 @@
 #pragma once
 // A recorded sequence as the tools see it, whatever its on-disk format: a rig,
 // the frames' times, optional ground truth and frame-by-frame loading.
-// Implementations: SequenceReader (pdlvo, DESIGN.md 5.1), KittiRawReader (5.4),
+// Implementations: SequenceReader (pdlvo, docs/design.md 5), KittiRawReader (5.4),
 // NcltReader (5.2); OpenDataset (open_dataset.h) picks one.
 #include <optional>
 #include <string>

@@ -1,6 +1,6 @@
 #pragma once
 // The small text files of a Ford Campus ("ijrr") sequence and its calibration
-// (DESIGN.md 5.3; the reader and what is known about the format: ford_reader.h).
+// (the reader and what is known about the format: ford_reader.h).
 //
 //   x_lb3_c<n>.csv     3 rows of 4 numbers, blanks and/or commas between them:
 //                      [R | t] with p_cam = R * p_lidar + t (the LiDAR frame of the
@@ -51,7 +51,7 @@ std::map<int, double> ReadFordTimestampLog(const std::string& path, int column);
 //  - recorded width == width and 2 * recorded height == height (Ford's PPMs):
 //    double_rows: unchanged (the reader doubles the rows, as the paper's code);
 //    otherwise the rows of the pinhole are halved as a pyramid level is,
-//    fy / 2 and cy -> (cy + 0.5) / 2 - 0.5 (DESIGN.md 3).
+//    fy / 2 and cy -> (cy + 0.5) / 2 - 0.5 (docs/design.md 3).
 // Raises InputError naming `image_path` for any other size.
 PinholeCamera FordImageCamera(const PinholeCamera& intrinsics, int recorded_width, int recorded_height,
                               bool double_rows, const std::string& image_path);

@@ -1,6 +1,6 @@
 #pragma once
 // Reader of a Ford Campus Vision and LiDAR sequence ("ijrr", Pandey, McBride and
-// Eustice, IJRR 2011; DESIGN.md 5.3), e.g. IJRR-Dataset-1/:
+// Eustice, IJRR 2011), e.g. IJRR-Dataset-1/:
 //   IMAGES/Cam<k>/image%04d.ppm   Ladybug3 images, k = 0..5 (gray or colour; -> gray)
 //   pcd/%04d.pcd                  scans as the paper's code reads them (fields x y z, intensity optional)
 //   SCANS/Scan%04d.mat            or the dataset's own scans (ford_scan_mat.h; needs matio)

@@ -1,5 +1,5 @@
 #pragma once
-// Image pyramids by 2x2 averaging (DESIGN.md 3): level k pixel (i, j) is the
+// Image pyramids by 2x2 averaging (docs/design.md 3): level k pixel (i, j) is the
 // mean of level k-1 pixels (2i..2i+1, 2j..2j+1); odd trailing rows/columns are
 // dropped. PinholeCamera::AtLevel gives the matching intrinsics.
 #include <opencv2/core.hpp>

@@ -1,5 +1,5 @@
 #pragma once
-// Reader of a KITTI raw drive (DESIGN.md 5.4), e.g. 2011_09_26/2011_09_26_drive_0001_sync:
+// Reader of a KITTI raw drive, e.g. 2011_09_26/2011_09_26_drive_0001_sync:
 //   image_0{0..3}/data/%010d.png     rectified images (any subset; colour -> gray)
 //   image_0k/timestamps.txt          optional, "YYYY-MM-DD HH:MM:SS.nnnnnnnnn" per frame
 //   velodyne_points/data/%010d.bin   float32 x y z reflectance, little-endian, Velodyne frame

@@ -10,7 +10,7 @@ namespace pdlvo {
 // Constant-velocity deskew: a point measured at time t (relative to the frame
 // time) is moved by Exp(t * twist) into the sensor frame at the frame time,
 // where twist = [v; w] is the sensor's velocity in its own frame (right
-// perturbation, DESIGN.md 3); times are rounded to 20 us. Scans without
+// perturbation, docs/design.md 3); times are rounded to 20 us. Scans without
 // per-point times are returned as they are.
 LidarScan DeskewScan(const LidarScan& scan, const Vector6d& twist_lidar);
 

@@ -1,5 +1,5 @@
 #pragma once
-// PCD files of LiDAR scans (DESIGN.md 5.1): binary, float fields x y z intensity
+// PCD files of LiDAR scans (docs/design.md 5): binary, float fields x y z intensity
 // and optionally t. Reading also accepts ASCII and binary_compressed PCD.
 #include <string>
 

@@ -1,6 +1,6 @@
 #pragma once
 // NCLT's Ladybug3 calibration files and the image geometry the NCLT reader
-// produces from the raw images (DESIGN.md 5.2).
+// produces from the raw images.
 //
 // Raw camera k: NCLT's images lb3/Cam<k>/<utime>.tiff (1616 x 1232, the scene
 // rotated by 90 degrees, distorted). Its files, in the calibration folder:
@@ -13,7 +13,7 @@
 // and x_body_lb3 = [0.035, 0.002, -1.23, -179.93, -0.23, 0.50], NCLT's constant.
 //
 // The reader's image of camera k is: undistort (bilinear), optionally halve by
-// 2x2 averaging (DESIGN.md 3 pyramid convention), optionally rotate upright
+// 2x2 averaging (docs/design.md 3 pyramid convention), optionally rotate upright
 // (cv::ROTATE_90_CLOCKWISE), which is how data/rigs/nclt_ladybug3_ds2.yaml
 // (616 x 808) sees the cameras. For the rotation, with W_r x H_r the size of
 // the image before it:

@@ -1,5 +1,5 @@
 #pragma once
-// Reader of an NCLT session (DESIGN.md 5.2), e.g. 2012-01-08/:
+// Reader of an NCLT session, e.g. 2012-01-08/:
 //   lb3/Cam<k>/<utime>.tiff           raw Ladybug3 images (gray or colour; -> gray)
 //   velodyne_sync/<utime>.bin         the scan taken with those images, in the body frame
 //   groundtruth_<session>.csv         optional (or NcltOptions::ground_truth_file)

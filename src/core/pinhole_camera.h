@@ -1,7 +1,7 @@
 #pragma once
 // Pinhole camera on undistorted images.
 //
-// Pixel convention (DESIGN.md 3): integer coordinates are pixel centres, so the
+// Pixel convention (docs/design.md 3): integer coordinates are pixel centres, so the
 // image covers [-0.5, width - 0.5] x [-0.5, height - 0.5]. Pyramid level k is
 // made by 2x2 averaging: u_k = (u_0 + 0.5) / 2^k - 0.5, fx_k = fx / 2^k,
 // cx_k = (cx + 0.5) / 2^k - 0.5, width_k = floor(width / 2^k).

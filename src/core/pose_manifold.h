@@ -1,5 +1,5 @@
 #pragma once
-// The pose manifold of DESIGN.md 3 as a ceres::Manifold.
+// The pose manifold of docs/design.md 3 as a ceres::Manifold.
 //
 // Ambient: x = [t; q] = [tx, ty, tz, qx, qy, qz, qw] (7). Tangent: delta = [rho; phi] (6).
 // Right perturbation:  x (+) delta = x * Exp(delta),  y (-) x = Log(x^-1 * y).

@@ -3,7 +3,7 @@
 //
 // N is a runtime value. Extrinsics are stored as T_cam_body (body -> camera,
 // what projection needs) and T_body_lidar (LiDAR -> body, what scan
-// transformation needs). rig.yaml (DESIGN.md 5.1) stores T_body_cam for each
+// transformation needs). rig.yaml (docs/design.md 5) stores T_body_cam for each
 // camera and T_body_lidar, as 4x4 row-major lists of 16 numbers.
 #include <opencv2/core.hpp>
 

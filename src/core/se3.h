@@ -1,7 +1,7 @@
 #pragma once
 // SO(3) and SE(3) on Eigen.
 //
-// Conventions (DESIGN.md 3): T_a_b maps points from frame b into frame a. The
+// Conventions (docs/design.md 3): T_a_b maps points from frame b into frame a. The
 // SE(3) tangent is xi = [rho; phi] (translation part first) and
 // Exp(xi) = [Exp(phi), J_l(phi) rho; 0, 1]. Poses are stored as 7 doubles
 // [tx, ty, tz, qx, qy, qz, qw], which is also Eigen's quaternion memory layout.

@@ -1,5 +1,5 @@
 #pragma once
-// Reader and writer of the pdlvo sequence format (DESIGN.md 5.1):
+// Reader and writer of the pdlvo sequence format (docs/design.md 5):
 //   <dir>/rig.yaml, <dir>/frames.csv (header "index,timestamp"),
 //   <dir>/cam<i>/<index:06d>.png (or .jpg), <dir>/lidar/<index:06d>.pcd,
 //   optional <dir>/groundtruth.tum and <dir>/meta.yaml.

@@ -10,7 +10,7 @@ namespace pdlvo {
 
 // For every pixel of the undistorted (pinhole) image, the raw-image position
 // to sample (CV_32FC1 each, pinhole width x height). Pixel centres are integer
-// coordinates in both images (OpenCV's convention, as DESIGN.md 3).
+// coordinates in both images (OpenCV's convention, as docs/design.md 3).
 struct UndistortionMap {
   cv::Mat map_x, map_y;
 };

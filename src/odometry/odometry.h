@@ -1,5 +1,5 @@
 #pragma once
-// The odometry pipeline (DESIGN.md 1): per frame, track against the newest
+// The odometry pipeline (docs/design.md 1): per frame, track against the newest
 // keyframe over all camera pairs from a constant-velocity prediction; make a
 // keyframe when the view changed enough (LiDAR depth for its points), refine
 // the window of keyframes by bundle adjustment, marginalise the oldest, and

@@ -1,5 +1,5 @@
 #pragma once
-// Writes synthetic frames in the layout of the NCLT dataset (DESIGN.md 5.2), so
+// Writes synthetic frames in the layout of the NCLT dataset, so
 // that the NCLT reader can be tested end to end on synthetic data.
 //
 // Layout (session e.g. "2012-01-08", k = 1..N, rig camera i -> Cam<i+1>):

@@ -1,5 +1,5 @@
 #pragma once
-// Writes a synthetic sequence in the pdlvo format (DESIGN.md 5.1): images of
+// Writes a synthetic sequence in the pdlvo format (docs/design.md 5): images of
 // every rig camera, LiDAR sweeps, groundtruth.tum, meta.yaml and, on request,
 // ground-truth depth images (16-bit PNG, millimetres, 0 = no surface;
 // depth/cam<i>/<index:06d>.png).

@@ -52,7 +52,7 @@ TEST(PoseManifold, PlusIsRightMultiplicationByExp) {
 }
 
 TEST(PoseManifold, LiftedJacobianGivesTheTangentJacobianBack) {
-  // DESIGN.md 3: J_ambient = J_tangent * MinusJacobian(x) makes Ceres'
+  // docs/design.md 3: J_ambient = J_tangent * MinusJacobian(x) makes Ceres'
   // J_ambient * PlusJacobian(x) equal J_tangent.
   std::mt19937 rng(13);
   for (int trial = 0; trial < 20; ++trial) {
