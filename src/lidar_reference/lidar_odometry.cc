@@ -154,7 +154,7 @@ struct LidarOdometry::State {
 
   // The LiDAR's velocity over the last step (its frame, per second; zero
   // before two poses).
-  Vector6d LidarTwist() const {
+  Vector6d LastStepVelocity() const {
     const std::size_t n = poses.size();
     if (n < 2 || !(times[n - 1] > times[n - 2])) return Vector6d::Zero();
     const Eigen::Isometry3d step = (poses[n - 2] * T_body_lidar).inverse() * (poses[n - 1] * T_body_lidar);
@@ -181,7 +181,7 @@ LidarOdometry::~LidarOdometry() = default;
 
 LidarFrameResult LidarOdometry::Process(const LidarScan& scan, double timestamp) {
   State& s = *state_;
-  const Cloud::Ptr scan_body = PrepareScan(scan.has_time() ? DeskewScan(scan, s.LidarTwist()) : scan,
+  const Cloud::Ptr scan_body = PrepareScan(scan.has_time() ? DeskewScan(scan, s.LastStepVelocity()) : scan,
                                            s.T_body_lidar, s.options);
   LidarFrameResult result;
   result.scan_points = static_cast<int>(scan_body->size());
