@@ -6,7 +6,7 @@
 #
 # Default: every .cc of src/, factors/, problems/ and tools/. Exits non-zero
 # when clang-tidy reports anything. Not run by .ci/run: on 2 cores the whole
-# set takes about 10 minutes (see README, Reliability).
+# set takes about 10 minutes (see docs/reliability.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 

@@ -1,6 +1,6 @@
 // The visual odometry against the LiDAR-only reference on the real KITTI
 // drive of ../shared/data/kitti_2011_09_26_sfnd (78 frames, no ground truth),
-// both run through their tools as the README shows.
+// both run through their tools as docs/datasets.md (KITTI raw) shows.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 

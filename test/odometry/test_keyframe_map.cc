@@ -133,7 +133,7 @@ TEST(KeyframeMap, IsReadBackWithEveryPoint) {
 TEST(KeyframeMap, PointsLieOnTheRenderedSurfacesWithTheirImageIntensity) {
   // Each map point, taken into the ground-truth body pose of its keyframe,
   // must land on the rendered surface (the LiDAR depth of a selected point is
-  // accurate to ~0.1%, README) and, in the first keyframe (exactly at the
+  // accurate to ~0.1%, docs/measurements.md) and, in the first keyframe (exactly at the
   // origin), show the image intensity it carries.
   const MappedRun& run = Campus();
   std::vector<double> depth_errors, intensity_errors;

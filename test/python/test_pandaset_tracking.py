@@ -21,7 +21,7 @@ PDLVO_RUN = sys.argv.pop(1) if len(sys.argv) > 1 else os.path.join(ROOT, "build"
 FRAMES = 12  # 1.2 s, the car accelerating from rest to about 2.5 m/s
 
 
-@unittest.skipUnless(os.path.isdir(REAL), f"the real PandaSet piece is not at {REAL} (see the README, Data)")
+@unittest.skipUnless(os.path.isdir(REAL), f"the real PandaSet piece is not at {REAL} (see docs/datasets.md, PandaSet)")
 class PandasetTracking(unittest.TestCase):
     def test_first_frames_at_half_size_track_to_centimetres(self):
         with tempfile.TemporaryDirectory(prefix="pdlvo_pandaset_") as tmp:

@@ -23,7 +23,7 @@ struct ProjectionOptions {
   // Occlusion test, a z-buffer of about a pixel: a projection is dropped
   // when another one within occlusion_radius_px is nearer by more than
   // occlusion_ratio (it belongs to a surface behind). Measured on the
-  // scenarios (README): radius 1 px gives 0.12% outliers on campus_day and
+  // scenarios (docs/measurements.md): radius 1 px gives 0.12% outliers on campus_day and
   // 0.11% on front_textureless, radius 3 px 0.40% and 1.08% (a wide test
   // removes the background neighbours that reveal a depth edge to the
   // selection's consistency test).

@@ -30,7 +30,7 @@ struct SelectionOptions {
   // 4 pixels no point had two neighbours.
   double neighbour_spacings = 1.5;
   int min_neighbours = 2;
-  // (max - min) / min depth of the neighbourhood. Measured (README): 0.02
+  // (max - min) / min depth of the neighbourhood. Measured (docs/measurements.md): 0.02
   // keeps a tenth of the points, 0.2 lets 3.6% outliers through on campus_day.
   double max_relative_spread = 0.05;
   int border_px = 4;                  // keep the pattern inside the image
