@@ -71,6 +71,7 @@ find_package(PCL 1.10 REQUIRED COMPONENTS common io kdtree filters registration)
 find_package(gflags REQUIRED)
 find_package(glog REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(Threads REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 # Optional: libmatio reads the Ford Campus dataset's own scans (SCANS/Scan%04d.mat).

@@ -3,11 +3,14 @@ add_library(pdlvo_odometry
   frontend/point_selector.cc
   frontend/depth_evaluation.cc
   keyframe_decision.cc
+  mapper.cc
   odometry.cc
   odometry_config.cc
+  frame_read_ahead.cc
+  run_session.cc
   keyframe_map.cc
   trajectory_evaluation.cc
   trajectory_plot.cc
 )
 target_include_directories(pdlvo_odometry PUBLIC ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(pdlvo_odometry PUBLIC pdlvo_problems pdlvo_core)
+target_link_libraries(pdlvo_odometry PUBLIC pdlvo_problems pdlvo_core Threads::Threads)

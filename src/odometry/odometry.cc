@@ -31,7 +31,8 @@ std::vector<KeyframePoint> BodyPoints(const std::vector<DepthPoint>& points, con
 }  // namespace
 
 Odometry::Odometry(const Rig& rig, const OdometryOptions& options)
-    : rig_(rig), options_(options), tracker_(rig, options.tracking), window_(rig, options.ba) {}
+    : rig_(rig), options_(options), tracker_(rig, options.tracking),
+      mapper_(rig, options.ba, options.window_size, options.run_ba && options.mapping_thread) {}
 
 Vector6d Odometry::MotionTo(const StampedPose& now) const {
   if (recent_poses_.empty()) return Vector6d::Zero();
@@ -121,10 +122,13 @@ bool Odometry::MakeKeyframe(const Frame& frame, const std::vector<ImagePyramid>&
   result->keyframe_points = static_cast<int>(points.size());
   if (result->keyframe_points < options_.min_keyframe_points) return false;
   keyframes_.push_back({frame.index, frame.timestamp, T_w_b, BodyPoints(points, images, rig_, extrinsics)});
-  Eigen::Isometry3d pose = T_w_b;
-  if (restart_window) window_ = WindowBA(rig_, options_.ba);
+  // Tracked against the newest keyframe so far: where the BA moves that one,
+  // this one moves with it until the BA has refined it too.
+  reference_id_ = restart_window ? -1 : keyframe_id_;
+  T_reference_kf_ = T_w_kf_.inverse() * T_w_b;
+  keyframe_id_ = frame.index;
+  T_w_kf_ = T_w_b;
   if (options_.run_ba) {
-    const auto ba_start = std::chrono::steady_clock::now();
     WindowKeyframe k;
     k.id = frame.index;
     k.T_w_b = PoseToVector(T_w_b);
@@ -133,29 +137,48 @@ bool Odometry::MakeKeyframe(const Frame& frame, const std::vector<ImagePyramid>&
     // The window's share: every n-th point (the selection spreads them over the images).
     const int stride = std::max<int>(1, static_cast<int>(points.size()) / std::max(1, options_.ba_points_per_keyframe));
     for (std::size_t i = 0; i < points.size(); i += stride) k.points.push_back(points[i]);
-    window_.AddKeyframe(std::move(k));
-    if (window_.keyframes().size() >= 2) window_.Optimize();
-    UpdateKeyframePoses();
-    while (static_cast<int>(window_.keyframes().size()) > options_.window_size)
-      window_.Marginalize(window_.KeyframeToMarginalize());
-    pose = keyframes_.back().T_w_b;
-    result->ba_ms = Millis(ba_start);
+    keyframes_in_mapping_.push_back(frame.index);
+    newest_refined_ = false;
+    mapper_.Submit(std::move(k), restart_window, reference_id_, T_reference_kf_);
+    // Inline, the window is refined already: the keyframe starts at its refined pose.
+    if (!options_.mapping_thread) TakeMappingUpdate(result);
   }
   tracker_.SetKeyframe(pyramids, points, capture_twist);
   keyframe_points_ = points;
-  keyframe_id_ = frame.index;
-  T_w_kf_ = pose;
   T_cur_kf_last_ = Eigen::Isometry3d::Identity();
   frames_since_keyframe_ = 0;
+  result->T_w_b = T_w_kf_;
   result->keyframe = true;
-  result->T_w_b = pose;
   return true;
 }
 
 FrameResult Odometry::Process(const Frame& frame) {
+  const FrameResult result = ProcessFrame(frame);
+  QueuePose(result);
+  return result;
+}
+
+void Odometry::QueuePose(const FrameResult& result) {
+  if (newest_refined_ || keyframe_id_ < 0)
+    queued_poses_.push_back({result.timestamp, keyframe_id_, Eigen::Isometry3d::Identity(), result.T_w_b});
+  else
+    queued_poses_.push_back({result.timestamp, keyframe_id_, T_w_kf_.inverse() * result.T_w_b, std::nullopt});
+}
+
+std::vector<StampedPose> Odometry::TakeFinalPoses() {
+  std::vector<StampedPose> final_poses;
+  while (!queued_poses_.empty() && queued_poses_.front().T_w_b) {
+    final_poses.push_back({queued_poses_.front().t, *queued_poses_.front().T_w_b});
+    queued_poses_.pop_front();
+  }
+  return final_poses;
+}
+
+FrameResult Odometry::ProcessFrame(const Frame& frame) {
   FrameResult result;
   result.index = frame.index;
   result.timestamp = frame.timestamp;
+  TakeMappingUpdate(&result);
   std::vector<ImagePyramid> pyramids = BuildPyramids(frame.images, options_.pyramid);
   for (int c = 0; c < static_cast<int>(pyramids.size()); ++c) {
     const ImagePyramid& p = pyramids[c];
@@ -247,22 +270,44 @@ std::vector<int> Odometry::UsableCameras(const std::vector<ImagePyramid>& pyrami
 }
 
 std::vector<Keyframe> Odometry::TakeFinishedKeyframes() {
-  const auto in_window = [this](const Keyframe& k) {
-    const auto& window = window_.keyframes();
-    return std::any_of(window.begin(), window.end(), [&](const WindowKeyframe& w) { return w.id == k.index; });
+  const auto held = [this](const Keyframe& k) {
+    const auto in = [&k](const auto& ids) { return std::find(ids.begin(), ids.end(), k.index) != ids.end(); };
+    return in(window_ids_) || in(keyframes_in_mapping_);
   };
   std::vector<Keyframe> finished, kept;
-  for (Keyframe& k : keyframes_) (in_window(k) ? kept : finished).push_back(std::move(k));
+  for (Keyframe& k : keyframes_) (held(k) ? kept : finished).push_back(std::move(k));
   keyframes_ = std::move(kept);
   return finished;
 }
 
-void Odometry::UpdateKeyframePoses() {
-  // The window holds the newest keyframes, so search from the back.
-  for (const WindowKeyframe& k : window_.keyframes()) {
+void Odometry::FinishMapping() {
+  mapper_.WaitUntilIdle();
+  FrameResult ignored;
+  TakeMappingUpdate(&ignored);
+}
+
+void Odometry::TakeMappingUpdate(FrameResult* result) {
+  MappingUpdate update = mapper_.TakeUpdate();
+  if (update.keyframes_done == 0) return;
+  keyframes_in_mapping_.erase(keyframes_in_mapping_.begin(), keyframes_in_mapping_.begin() + update.keyframes_done);
+  window_ids_ = std::move(update.window_ids);
+  for (double ms : update.ba_ms) result->ba_ms += ms;
+  if (const auto newest = update.poses.find(keyframe_id_); newest != update.poses.end()) {
+    T_w_kf_ = newest->second;
+    reference_id_ = -1;
+    newest_refined_ = true;
+  } else if (const auto reference = update.poses.find(reference_id_); reference != update.poses.end()) {
+    T_w_kf_ = reference->second * T_reference_kf_;
+  }
+  for (QueuedPose& queued : queued_poses_) {
+    const auto refined = update.poses.find(queued.kf_id);
+    if (!queued.T_w_b && refined != update.poses.end()) queued.T_w_b = refined->second * queued.T_kf_b;
+  }
+  for (const auto& [id, pose] : update.poses) {
+    // The window holds the newest keyframes, so search from the back.
     for (auto it = keyframes_.rbegin(); it != keyframes_.rend(); ++it) {
-      if (it->index != k.id) continue;
-      it->T_w_b = PoseFromArray(k.T_w_b.data());
+      if (it->index != id) continue;
+      it->T_w_b = pose;
       break;
     }
   }

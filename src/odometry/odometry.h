@@ -15,10 +15,10 @@
 #include "core/rig.h"
 #include "core/trajectory.h"
 #include "odometry/frontend/lidar_projection.h"
-#include "odometry/keyframe_decision.h"
 #include "odometry/frontend/point_selector.h"
+#include "odometry/keyframe_decision.h"
+#include "odometry/mapper.h"
 #include "problems/tracking_problem.h"
-#include "problems/window_ba.h"
 
 namespace pdlvo {
 
@@ -31,6 +31,11 @@ struct OdometryOptions {
   PyramidOptions pyramid;
   int window_size = 6;
   bool run_ba = true;
+  // The window BA on a thread of its own beside tracking (Mapper): a keyframe
+  // is output at its tracked pose, and later frames follow the refined pose
+  // once the BA has finished. false: the BA finishes before Process returns,
+  // and a run repeats bit for bit.
+  bool mapping_thread = false;
   KeyframeCriteria keyframe;
   // A frame becomes a keyframe only with at least this many points with depth
   // (an empty scan, all cameras dark): otherwise the newest keyframe stays and
@@ -83,6 +88,8 @@ struct FrameResult {
   // Of the tracked pose against the newest keyframe before this frame; none
   // for the first keyframe and for frames not tracked.
   std::optional<KeyframeCues> cues;
+  // ba_ms: the window BA runs whose results this frame took up (with
+  // mapping_thread, those that finished since the previous frame).
   double track_ms = 0.0, frontend_ms = 0.0, ba_ms = 0.0;
 };
 
@@ -105,7 +112,18 @@ class Odometry {
  public:
   Odometry(const Rig& rig, const OdometryOptions& options);
 
+  // Tracks the frame (and makes it a keyframe where it should be).
+  // result.T_w_b is the pose as known now; TakeFinalPoses gives it once the
+  // keyframe it was tracked against has been refined.
   FrameResult Process(const Frame& frame);
+
+  // The frames' poses that are final, in frame order, each once: a frame's
+  // pose is the refined pose of the keyframe it was tracked against (after
+  // that keyframe's own window BA) x the tracked motion from it. Inline
+  // mapping (or none) makes each frame's pose final as Process returns, and
+  // equal to its result.T_w_b; with mapping_thread it follows once the BA
+  // has finished.
+  std::vector<StampedPose> TakeFinalPoses();
 
   // The keyframes not yet taken by TakeFinishedKeyframes, oldest first: those
   // in the window as the BA left them, and those that left it since.
@@ -117,7 +135,17 @@ class Odometry {
   // memory to the window, however long the run.
   std::vector<Keyframe> TakeFinishedKeyframes();
 
+  // Waits for the mapping of every keyframe made so far and takes up its
+  // poses (with mapping_thread; otherwise nothing is pending). For the end of
+  // a run: Keyframes() then holds the final estimates, and TakeFinalPoses
+  // every frame's.
+  void FinishMapping();
+
  private:
+  FrameResult ProcessFrame(const Frame& frame);
+  // Queues the frame's pose for TakeFinalPoses: final now, or relative to the
+  // newest keyframe until the mapping has refined it.
+  void QueuePose(const FrameResult& result);
   // False, changing nothing, when the frame has fewer than
   // options_.min_keyframe_points points with depth.
   // `twist` is the frame's motion (body, per second).
@@ -139,13 +167,30 @@ class Odometry {
   LidarScan KeyframeScan(const Frame& frame, const Eigen::Isometry3d& T_w_b, const Vector6d& twist, bool* borrowed);
   // The cameras in use (options_.tracking.cameras) with an image in this frame.
   std::vector<int> UsableCameras(const std::vector<ImagePyramid>& pyramids) const;
-  // Copies the window's poses into keyframes_.
-  void UpdateKeyframePoses();
+  // Takes up what the mapping finished: the window's poses into keyframes_
+  // (and T_w_kf_ for the newest keyframe), its time into result->ba_ms.
+  void TakeMappingUpdate(FrameResult* result);
 
   Rig rig_;
   OdometryOptions options_;
   Tracker tracker_;
-  WindowBA window_;
+  Mapper mapper_;
+  std::deque<int> keyframes_in_mapping_;  // submitted to mapper_, not yet processed, oldest first
+  std::vector<int> window_ids_;           // the mapper's window as last taken up
+  // The keyframe the newest was tracked against (-1: none, or the mapping
+  // has refined the newest already), and the newest's pose relative to it.
+  int reference_id_ = -1;
+  Eigen::Isometry3d T_reference_kf_ = Eigen::Isometry3d::Identity();
+  bool newest_refined_ = true;  // the mapping has refined the newest keyframe (or there is none to refine)
+  // Frames' poses for TakeFinalPoses, in frame order: final (T_w_b set), or
+  // T_kf_b relative to keyframe kf_id until the mapping refines it.
+  struct QueuedPose {
+    double t;
+    int kf_id;
+    Eigen::Isometry3d T_kf_b;
+    std::optional<Eigen::Isometry3d> T_w_b;
+  };
+  std::deque<QueuedPose> queued_poses_;
   int keyframe_id_ = -1;                 // frame index of the newest keyframe
   Eigen::Isometry3d T_w_kf_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d T_cur_kf_last_ = Eigen::Isometry3d::Identity();  // of the previous frame

@@ -241,6 +241,7 @@ OdometryOptions ParseOdometryConfig(const std::string& text, const std::string& 
   o.ba_points_per_keyframe = map.GetIntInRange("ba_points_per_keyframe", o.ba_points_per_keyframe, 1, kIntMax);
   o.window_size = map.GetIntInRange("window_size", o.window_size, 2, kIntMax);
   o.run_ba = map.GetBool("run_ba", o.run_ba);
+  o.mapping_thread = map.GetBool("mapping_thread", o.mapping_thread);
   ReadSection(map, "keyframe", ReadKeyframe, &o.keyframe);
   o.min_keyframe_points = map.GetIntInRange("min_keyframe_points", o.min_keyframe_points, 1, kIntMax);
   o.min_image_mean = map.GetDoubleInRange("min_image_mean", o.min_image_mean, 0.0, 255.0);
@@ -264,6 +265,7 @@ void WriteOdometryConfig(const OdometryOptions& o, const std::string& path, cons
   WritePyramid(o.pyramid, out);
   Put(out, "window_size", o.window_size);
   PutBool(out, "run_ba", o.run_ba);
+  PutBool(out, "mapping_thread", o.mapping_thread);
   WriteKeyframe(o.keyframe, out);
   Put(out, "min_keyframe_points", o.min_keyframe_points);
   Put(out, "min_image_mean", o.min_image_mean);

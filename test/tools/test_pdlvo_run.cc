@@ -186,19 +186,25 @@ TEST(PdlvoRun, FlagsGivenOverrideTheConfig) {
   EXPECT_EQ(used.good_rmse_factor, 2.0);  // not given: the file's
 }
 
-TEST(PdlvoRun, OneThreadRepeatsBitForBitAndMoreThreadsTrackAsWell) {
+TEST(PdlvoRun, SequentialRepeatsBitForBitAndThreadedRunsTrackAsWell) {
   TempDir dir;
   const std::string frames = "--sequence=" + Sequence() + " --max_frames=8";
-  ASSERT_EQ(RunTool(dir, frames + " --num_threads=1").exit_code, 0);
+  ASSERT_EQ(RunTool(dir, frames + " --sequential --num_threads=1").exit_code, 0);
+  EXPECT_FALSE(ReadOdometryConfig(dir.File("o/config_effective.yaml")).mapping_thread);
   const std::string first = ReadText(dir.File("o/trajectory.tum"));
-  ASSERT_EQ(RunTool(dir, frames + " --num_threads=1").exit_code, 0);
+  ASSERT_EQ(RunTool(dir, frames + " --sequential --num_threads=1").exit_code, 0);
   EXPECT_EQ(ReadText(dir.File("o/trajectory.tum")), first);
+  // The default: reading ahead, the BA on its own thread, and here its
+  // evaluations on two more.
   const RunResult two = RunTool(dir, frames + " --num_threads=2");
   ASSERT_EQ(two.exit_code, 0) << two.err;
-  EXPECT_EQ(ReadOdometryConfig(dir.File("o/config_effective.yaml")).ba.num_threads, 2);
+  const OdometryOptions used = ReadOdometryConfig(dir.File("o/config_effective.yaml"));
+  EXPECT_EQ(used.ba.num_threads, 2);
+  EXPECT_TRUE(used.mapping_thread);
   const auto metrics = ParseFlatJson(ReadText(dir.File("o/metrics.json")));
   EXPECT_EQ(metrics.at("tracked_frames"), "8");
   EXPECT_LT(std::stod(metrics.at("ate_rmse_m")), 0.05);
+  EXPECT_GT(std::stod(metrics.at("wall_ms_per_frame")), 0.0);
   const RunResult bad = RunTool(dir, frames + " --num_threads=0");
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_NE(bad.err.find("--num_threads"), std::string::npos) << bad.err;
