@@ -13,3 +13,7 @@ target_compile_definitions(pdlvo_bench_ba PRIVATE PDLVO_DATA_DIR="${PDLVO_DATA_D
 add_executable(pdlvo_bench_rig_scaling bench_rig_scaling.cc)
 target_link_libraries(pdlvo_bench_rig_scaling PRIVATE pdlvo_problems pdlvo_odometry pdlvo_synthetic benchmark::benchmark)
 target_compile_definitions(pdlvo_bench_rig_scaling PRIVATE PDLVO_DATA_DIR="${PDLVO_DATA_DIR}")
+
+add_executable(pdlvo_bench_read bench_read.cc)
+target_link_libraries(pdlvo_bench_read PRIVATE pdlvo_core pdlvo_synthetic benchmark::benchmark)
+target_compile_definitions(pdlvo_bench_read PRIVATE PDLVO_DATA_DIR="${PDLVO_DATA_DIR}")

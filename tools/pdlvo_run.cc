@@ -173,6 +173,7 @@ int main(int argc, char** argv) {
     run.end_frame = end;
     run.read_ahead = FLAGS_sequential ? 0 : 2;
     run.stop_requested = [] { return stop_requested != 0; };
+    run.report_fault = [](const std::string& text) { std::fprintf(stderr, "\rpdlvo_run: %s\n", text.c_str()); };
     ProgressLine progress(end - FLAGS_start_frame);
     run.progress = [&progress](const pdlvo::RunProgress& p) {
       if (progress.Due(p.done)) progress.Print(p.done, p.tracked, p.ate_m());

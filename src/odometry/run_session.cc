@@ -173,8 +173,13 @@ RunSummary RunOdometry(const Dataset& dataset, const OdometryOptions& odometry_o
     FrameReadAhead frames(dataset, options.start_frame, end, options.read_ahead);
     while (std::optional<ReadFrame> read = frames.Next()) {
       const Frame& frame = read->frame;
-      for (const std::string& fault : frame.faults)
-        std::fprintf(stderr, "\rframe %d: %s; going on without it\n", frame.index, fault.c_str());
+      for (const std::string& fault : frame.faults) {
+        const std::string text = "frame " + std::to_string(frame.index) + ": " + fault + "; going on without it";
+        if (options.report_fault)
+          options.report_fault(text);
+        else
+          std::fprintf(stderr, "%s\n", text.c_str());
+      }
       summary.frames_with_faults += !frame.faults.empty();
       const auto start = std::chrono::steady_clock::now();
       const FrameResult r = odometry.Process(frame);

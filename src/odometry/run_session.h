@@ -32,6 +32,9 @@ struct RunOptions {
   int read_ahead = 2;
   // Asked after every frame: true ends the run there, outputs written.
   std::function<bool()> stop_requested;
+  // Told of every per-frame fault ("frame 3: <file>: <problem>; going on
+  // without it"); by default printed on stderr.
+  std::function<void(const std::string&)> report_fault;
   // Called after every frame (e.g. for a progress line).
   std::function<void(const RunProgress&)> progress;
 };

@@ -1,7 +1,7 @@
 #pragma once
 // The accuracy of an odometry run against ground truth, as pdlvo_eval (and
 // evo) compute it: poses associated by nearest timestamp within 0.01 s, the
-// estimate aligned onto the ground truth by SE(3) Umeyama (docs/design.md 4.5).
+// estimate aligned onto the ground truth by SE(3) Umeyama (docs/design.md 4.6).
 #include <optional>
 #include <vector>
 
