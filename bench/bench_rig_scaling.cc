@@ -4,6 +4,7 @@
 // once (a few seconds) before timing; ms per tracked frame on one core.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -20,12 +21,13 @@
 namespace pdlvo {
 namespace {
 
-constexpr int kWidth = 308, kHeight = 404;  // half the Ladybug3's upright images
+constexpr int kWidth = 616, kHeight = 808;  // the Ladybug3's upright images, halved
 constexpr int kPointsPerCamera = 400;       // the default 2000 over 5 cameras
 
 // N upright pinhole cameras looking out evenly around the body's z axis (frd
-// body: x forward, z down), 10 cm from it, each seeing 1.2 x its share of
-// the horizon (at most 120 degrees), so neighbours overlap.
+// body: x forward, z down), 10 cm from it and 53 cm above the body origin as
+// the Ladybug3 of campus_day, each seeing 1.2 x its share of the horizon (at
+// most 120 degrees), so neighbours overlap.
 Rig RingRig(int n) {
   Rig rig;
   const double fov = std::min(1.2 * 2.0 * M_PI / n, 120.0 * M_PI / 180.0);
@@ -37,7 +39,7 @@ Rig RingRig(int n) {
     R_body_cam << down.cross(forward), down, forward;
     Eigen::Isometry3d T_body_cam = Eigen::Isometry3d::Identity();
     T_body_cam.linear() = R_body_cam;
-    T_body_cam.translation() = 0.1 * forward;
+    T_body_cam.translation() = 0.1 * forward + Eigen::Vector3d(0.0, 0.0, -0.53);
     RigCamera camera;
     camera.name = "ring" + std::to_string(k);
     camera.intrinsics = PinholeCamera{kWidth, kHeight, f, f, 0.5 * (kWidth - 1), 0.5 * (kHeight - 1)};
@@ -96,6 +98,9 @@ void Track(benchmark::State& state, int cameras, int points_total) {
   const int pairs = (r.pair_residuals.array() > 0).count();
   state.counters["cameras"] = cameras;
   state.counters["points"] = static_cast<double>(points.size());
+  std::vector<int> per_camera(cameras, 0);
+  for (const DepthPoint& p : points) ++per_camera[p.camera];
+  state.counters["fewest_per_camera"] = *std::min_element(per_camera.begin(), per_camera.end());
   state.counters["blocks"] = r.residuals;
   state.counters["pairs_used"] = pairs;
   state.counters["pairs_all"] = cameras * cameras;
