@@ -292,6 +292,7 @@ void Odometry::TakeMappingUpdate(FrameResult* result) {
   keyframes_in_mapping_.erase(keyframes_in_mapping_.begin(), keyframes_in_mapping_.begin() + update.keyframes_done);
   window_ids_ = std::move(update.window_ids);
   for (double ms : update.ba_ms) result->ba_ms += ms;
+  const Eigen::Isometry3d T_w_kf_before = T_w_kf_;
   if (const auto newest = update.poses.find(keyframe_id_); newest != update.poses.end()) {
     T_w_kf_ = newest->second;
     reference_id_ = -1;
@@ -299,6 +300,10 @@ void Odometry::TakeMappingUpdate(FrameResult* result) {
   } else if (const auto reference = update.poses.find(reference_id_); reference != update.poses.end()) {
     T_w_kf_ = reference->second * T_reference_kf_;
   }
+  // The recent frames move with their keyframe, so that the motion estimated
+  // over them (twist_) is the body's and not the BA's correction.
+  const Eigen::Isometry3d correction = T_w_kf_ * T_w_kf_before.inverse();
+  for (StampedPose& recent : recent_poses_) recent.T_w_b = correction * recent.T_w_b;
   for (QueuedPose& queued : queued_poses_) {
     const auto refined = update.poses.find(queued.kf_id);
     if (!queued.T_w_b && refined != update.poses.end()) queued.T_w_b = refined->second * queued.T_kf_b;

@@ -229,5 +229,87 @@ TEST(WindowBA, MarginalizationPriorIsExact) {
   EXPECT_LT((Step(H_second, g_second) - expected).norm(), 1e-6 * expected.norm());
 }
 
+// The prior's residuals at the window's current poses.
+Eigen::VectorXd PriorResiduals(WindowBA& ba) {
+  const MarginalizationPrior& prior = *ba.prior();
+  std::vector<const double*> blocks;
+  for (int id : prior.keyframe_ids()) blocks.push_back(ba.keyframe(id)->T_w_b.data());
+  Eigen::VectorXd r(prior.rank());
+  EXPECT_TRUE(prior.Evaluate(blocks.data(), r.data(), nullptr));
+  return r;
+}
+
+// Every pose of the window as G T_w_b.
+void MoveWorld(WindowBA& ba, const Eigen::Isometry3d& G) {
+  for (const WindowKeyframe& k : std::vector<WindowKeyframe>(ba.keyframes()))
+    ba.keyframe(k.id)->T_w_b = PoseToVector(G * PoseFromArray(k.T_w_b.data()));
+}
+
+// The prior's largest curvature along the gauge (the photometric residuals do
+// not change when the whole window moves by G = Exp(e d)), relative to its
+// largest curvature in any direction: |dr/de|^2 / sigma_max(J0)^2 over the six
+// unit directions d. Numeric, central differences.
+double GaugeCurvature(WindowBA& ba) {
+  const double sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(ba.prior()->J0()).singularValues()(0);
+  const double e = 1e-6;
+  double largest = 0.0;
+  for (int i = 0; i < 6; ++i) {
+    Vector6d d = Vector6d::Zero();
+    d(i) = e;
+    MoveWorld(ba, SE3Exp(d));
+    const Eigen::VectorXd plus = PriorResiduals(ba);
+    MoveWorld(ba, SE3Exp(-2.0 * d));
+    const Eigen::VectorXd minus = PriorResiduals(ba);
+    MoveWorld(ba, SE3Exp(d));
+    largest = std::max(largest, ((plus - minus) / (2.0 * e)).squaredNorm() / (sigma * sigma));
+  }
+  return largest;
+}
+
+// First-estimate Jacobians (docs/design.md 4.4): the prior is linearised at x0
+// and keeps the gauge as its null space there, while the residuals of the
+// keyframes it ties are linearised wherever the BA has moved them. The window
+// holds its oldest keyframe constant, so the gauge never moves; what the
+// mismatch costs is the prior's information along the residuals' gauge
+// directions once the keyframes have moved. Measured here, for moves from x0
+// of the size the window makes (millimetres to centimetres).
+TEST(WindowBA, ThePriorStaysBlindToTheGaugeAsTheKeyframesMove) {
+  const Window& w = TheWindow();
+  WindowBA ba = w.Make(0.3, 0.03, 5);
+  ba.Optimize();
+  ba.Marginalize(ba.keyframes()[2].id);
+  ASSERT_NE(ba.prior(), nullptr);
+  const std::vector<WindowKeyframe> at_x0 = ba.keyframes();
+  // At x0, and after any move of the whole window (exactly: Log(x0^-1 G x0)
+  // = Ad(x0^-1) log G lies in the prior's null space).
+  EXPECT_LT(GaugeCurvature(ba), 1e-9);
+  const Eigen::VectorXd r_x0 = PriorResiduals(ba);
+  MoveWorld(ba, MakeIsometry(SO3ExpQuaternion(Eigen::Vector3d(0.0, 0.0, 0.5)), Eigen::Vector3d(3.0, -2.0, 0.5)));
+  EXPECT_LT((PriorResiduals(ba) - r_x0).norm(), 1e-6 * r_x0.norm());
+  EXPECT_LT(GaugeCurvature(ba), 1e-9);
+  const Eigen::VectorXd sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(ba.prior()->J0()).singularValues();
+  const double weakest = std::pow(sigma(sigma.size() - 1) / sigma(0), 2);
+  std::printf("the prior's weakest direction holds %.3g of its largest curvature\n", weakest);
+  // Keyframes moved apart, each its own way (rotation, translation).
+  std::vector<double> curvature;
+  for (double move : {0.001, 0.01, 0.1}) {
+    std::mt19937 rng(11);
+    for (const WindowKeyframe& k : at_x0) {
+      Vector6d xi;
+      xi << move * testing::RandomVector3(rng, 1.0), 0.1 * move * testing::RandomVector3(rng, 1.0);
+      ba.keyframe(k.id)->T_w_b = PoseToVector(PoseFromArray(k.T_w_b.data()) * SE3Exp(xi));
+    }
+    curvature.push_back(GaugeCurvature(ba));
+    std::printf("keyframes moved %.3f m, %.3f rad from x0: gauge curvature of the prior %.3g of its largest\n", move,
+                0.1 * move, curvature.back());
+  }
+  // It grows with the square of the move; at the window's scale (1 cm) it
+  // stays two orders below the weakest information the prior holds, at 10 cm
+  // it would reach it.
+  EXPECT_GT(curvature[1], 10.0 * curvature[0]);
+  EXPECT_GT(curvature[2], 10.0 * curvature[1]);
+  EXPECT_LT(curvature[1], 0.01 * weakest);
+}
+
 }  // namespace
 }  // namespace pdlvo
