@@ -15,5 +15,5 @@ target_link_libraries(pdlvo_bench_rig_scaling PRIVATE pdlvo_problems pdlvo_odome
 target_compile_definitions(pdlvo_bench_rig_scaling PRIVATE PDLVO_DATA_DIR="${PDLVO_DATA_DIR}")
 
 add_executable(pdlvo_bench_read bench_read.cc)
-target_link_libraries(pdlvo_bench_read PRIVATE pdlvo_core pdlvo_synthetic benchmark::benchmark)
+target_link_libraries(pdlvo_bench_read PRIVATE pdlvo_io pdlvo_synthetic benchmark::benchmark)
 target_compile_definitions(pdlvo_bench_read PRIVATE PDLVO_DATA_DIR="${PDLVO_DATA_DIR}")

@@ -9,7 +9,7 @@
 #include <random>
 #include <utility>
 
-#include "core/sequence.h"
+#include "io/sequence.h"
 #include "odometry/frontend/lidar_projection.h"
 #include "odometry/frontend/point_selector.h"
 #include "odometry/odometry.h"

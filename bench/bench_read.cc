@@ -8,10 +8,10 @@
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 
-#include "core/file_bytes.h"
-#include "core/image.h"
-#include "core/lidar_scan_io.h"
-#include "core/sequence.h"
+#include "common/read_file.h"
+#include "image/image.h"
+#include "io/sequence.h"
+#include "lidar/lidar_scan_io.h"
 #include "synthetic/synthesizer.h"
 
 namespace pdlvo {

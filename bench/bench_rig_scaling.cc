@@ -11,7 +11,7 @@
 #include <memory>
 #include <string>
 
-#include "core/sequence.h"
+#include "io/sequence.h"
 #include "odometry/frontend/lidar_projection.h"
 #include "odometry/frontend/point_selector.h"
 #include "problems/tracking_problem.h"

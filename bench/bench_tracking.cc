@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <string>
 
-#include "core/sequence.h"
+#include "io/sequence.h"
 #include "odometry/frontend/lidar_projection.h"
 #include "odometry/frontend/point_selector.h"
 #include "problems/tracking_problem.h"

@@ -3,4 +3,4 @@ add_library(pdlvo_factors
   marginalization_prior.cc
 )
 target_include_directories(pdlvo_factors PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(pdlvo_factors PUBLIC pdlvo_core Ceres::ceres)
+target_link_libraries(pdlvo_factors PUBLIC pdlvo_camera Ceres::ceres)

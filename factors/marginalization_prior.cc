@@ -4,9 +4,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/errors.h"
-#include "core/pose_manifold.h"
-#include "core/se3.h"
+#include "common/errors.h"
+#include "geometry/pose_manifold.h"
+#include "geometry/se3.h"
 
 namespace pdlvo {
 

@@ -24,8 +24,8 @@
 #include <memory>
 #include <utility>
 
-#include "core/pose_manifold.h"
 #include "factors/photometric_observation.h"
+#include "geometry/pose_manifold.h"
 
 namespace pdlvo {
 

@@ -33,9 +33,9 @@
 #include <type_traits>
 #include <opencv2/core.hpp>
 
-#include "core/image_sampler.h"
-#include "core/pinhole_camera.h"
-#include "core/se3.h"
+#include "camera/pinhole_camera.h"
+#include "geometry/se3.h"
+#include "image/image_sampler.h"
 
 namespace pdlvo {
 

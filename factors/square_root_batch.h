@@ -40,8 +40,8 @@
 #include <utility>
 #include <vector>
 
-#include "core/pose_manifold.h"
 #include "factors/photometric_factor.h"
+#include "geometry/pose_manifold.h"
 
 namespace pdlvo {
 

@@ -1,5 +1,5 @@
 // frames.csv of a pdlvo sequence.
-#include "core/sequence.h"
+#include "io/sequence.h"
 #include "parse_or_reject.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

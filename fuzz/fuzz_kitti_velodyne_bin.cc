@@ -1,5 +1,5 @@
 // KITTI velodyne_points/data/*.bin scans.
-#include "core/kitti_raw_reader.h"
+#include "io/kitti_raw_reader.h"
 #include "parse_or_reject.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -1,5 +1,5 @@
 // NCLT velodyne_sync/*.bin scans.
-#include "core/nclt_reader.h"
+#include "io/nclt_reader.h"
 #include "parse_or_reject.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

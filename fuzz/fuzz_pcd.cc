@@ -1,5 +1,5 @@
 // PCD scans: ascii, binary and binary_compressed.
-#include "core/lidar_scan_io.h"
+#include "lidar/lidar_scan_io.h"
 #include "parse_or_reject.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

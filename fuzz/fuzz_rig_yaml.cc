@@ -1,5 +1,5 @@
 // rig.yaml (masks are looked for in a folder that does not exist).
-#include "core/rig.h"
+#include "camera/rig.h"
 #include "parse_or_reject.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

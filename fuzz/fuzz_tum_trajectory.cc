@@ -1,5 +1,5 @@
 // TUM trajectories.
-#include "core/trajectory_io.h"
+#include "io/trajectory_io.h"
 #include "parse_or_reject.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

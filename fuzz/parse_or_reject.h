@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <string>
 
-#include "core/errors.h"
+#include "common/errors.h"
 
 namespace pdlvo::fuzz {
 

@@ -32,11 +32,11 @@
 #include <utility>
 #include <vector>
 
-#include "core/image_pyramid.h"
-#include "core/image_sampler.h"
-#include "core/rig.h"
+#include "camera/rig.h"
 #include "factors/photometric_factor.h"
 #include "factors/square_root_batch.h"
+#include "image/image_pyramid.h"
+#include "image/image_sampler.h"
 #include "problems/brightness.h"
 
 namespace pdlvo {

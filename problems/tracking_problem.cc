@@ -8,8 +8,8 @@
 #include <cmath>
 #include <memory>
 
-#include "core/pose_manifold.h"
 #include "factors/loss_factory.h"
+#include "geometry/pose_manifold.h"
 
 namespace pdlvo {
 namespace {

@@ -8,11 +8,11 @@
 #include <chrono>
 #include <cmath>
 
-#include "core/image_sampler.h"
-#include "core/pose_manifold.h"
 #include "factors/loss_factory.h"
 #include "factors/photometric_factor.h"
 #include "factors/square_root_batch.h"
+#include "geometry/pose_manifold.h"
+#include "image/image_sampler.h"
 
 namespace pdlvo {
 namespace {

@@ -22,10 +22,10 @@
 #include <tuple>
 #include <vector>
 
-#include "core/depth_point.h"
-#include "core/image_pyramid.h"
-#include "core/rig.h"
+#include "camera/depth_point.h"
+#include "camera/rig.h"
 #include "factors/marginalization_prior.h"
+#include "image/image_pyramid.h"
 #include "problems/brightness.h"
 #include "problems/photometric_blocks.h"
 

@@ -1,5 +1,5 @@
 add_library(pdlvo_tool_common STATIC tool_common.cc)
-target_link_libraries(pdlvo_tool_common PUBLIC pdlvo_core gflags)
+target_link_libraries(pdlvo_tool_common PUBLIC pdlvo_io pdlvo_evaluation gflags)
 
 # Only for the tools that open sequences: it defines --format and the readers' flags.
 add_library(pdlvo_dataset_flags STATIC dataset_flags.cc)

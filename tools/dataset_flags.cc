@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <vector>
 
-#include "core/errors.h"
-#include "core/open_dataset.h"
+#include "common/errors.h"
+#include "io/open_dataset.h"
 #include "tool_common.h"
 
 DEFINE_string(format, "auto",

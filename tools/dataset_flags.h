@@ -4,7 +4,7 @@
 #include <memory>
 #include <string>
 
-#include "core/dataset.h"
+#include "io/dataset.h"
 
 namespace pdlvo::tools {
 

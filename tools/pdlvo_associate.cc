@@ -7,12 +7,12 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "core/errors.h"
-#include "core/json_writer.h"
+#include "common/errors.h"
+#include "common/json_writer.h"
+#include "dataset_flags.h"
 #include "odometry/frontend/depth_evaluation.h"
 #include "odometry/frontend/lidar_projection.h"
 #include "odometry/frontend/point_selector.h"
-#include "dataset_flags.h"
 #include "tool_common.h"
 
 DEFINE_string(sequence, "", "Dataset folder (see --format). Required.");

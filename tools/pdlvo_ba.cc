@@ -5,12 +5,12 @@
 #include <cstdio>
 #include <random>
 
-#include "core/errors.h"
-#include "core/json_writer.h"
+#include "common/errors.h"
+#include "common/json_writer.h"
+#include "dataset_flags.h"
 #include "odometry/frontend/lidar_projection.h"
 #include "odometry/frontend/point_selector.h"
 #include "problems/window_ba.h"
-#include "dataset_flags.h"
 #include "tool_common.h"
 
 DEFINE_string(sequence, "", "Dataset folder with ground truth (see --format). Required.");

@@ -8,11 +8,11 @@
 
 #include <gflags/gflags.h>
 
-#include "core/errors.h"
-#include "core/json_writer.h"
-#include "core/trajectory_association.h"
-#include "core/trajectory_io.h"
-#include "core/trajectory_metrics.h"
+#include "common/errors.h"
+#include "common/json_writer.h"
+#include "evaluation/trajectory_association.h"
+#include "evaluation/trajectory_metrics.h"
+#include "io/trajectory_io.h"
 #include "tool_common.h"
 
 DEFINE_string(gt, "", "Ground-truth (reference) trajectory file. Required.");

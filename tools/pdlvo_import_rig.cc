@@ -7,11 +7,11 @@
 #include <iostream>
 #include <sstream>
 
-#include "core/errors.h"
-#include "core/kalibr_import.h"
-#include "core/ncamera_import.h"
-#include "core/number_text.h"
-#include "core/rig.h"
+#include "camera/rig.h"
+#include "common/errors.h"
+#include "common/parse_number.h"
+#include "io/kalibr_import.h"
+#include "io/ncamera_import.h"
 #include "tool_common.h"
 
 DEFINE_string(ncamera, "", "Input: an ethz-asl ncamera YAML file (pinhole cameras with T_B_C).");

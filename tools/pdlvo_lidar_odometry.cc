@@ -8,12 +8,12 @@
 #include <cstdio>
 #include <optional>
 
-#include "core/errors.h"
-#include "core/json_writer.h"
-#include "core/trajectory_io.h"
+#include "common/errors.h"
+#include "common/json_writer.h"
+#include "dataset_flags.h"
+#include "io/trajectory_io.h"
 #include "lidar_reference/lidar_odometry.h"
 #include "odometry/trajectory_evaluation.h"
-#include "dataset_flags.h"
 #include "tool_common.h"
 
 DEFINE_string(sequence, "", "Dataset folder (see --format). Required.");

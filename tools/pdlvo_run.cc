@@ -10,12 +10,12 @@
 #include <filesystem>
 #include <optional>
 
-#include "core/errors.h"
+#include "common/errors.h"
+#include "dataset_flags.h"
 #include "odometry/odometry_config.h"
 #include "odometry/run_session.h"
 #include "synthetic/scenario.h"
 #include "synthetic/synthesizer.h"
-#include "dataset_flags.h"
 #include "tool_common.h"
 
 DEFINE_string(sequence, "", "Dataset folder (see --format). Default: a built-in campus_day sequence (60 frames at\n"

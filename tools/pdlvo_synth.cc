@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "core/errors.h"
+#include "common/errors.h"
 #include "synthetic/scenario.h"
 #include "synthetic/synthesizer.h"
 #include "tool_common.h"

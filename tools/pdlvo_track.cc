@@ -5,13 +5,13 @@
 #include <iostream>
 #include <random>
 
-#include "core/errors.h"
-#include "core/json_writer.h"
+#include "common/errors.h"
+#include "common/json_writer.h"
+#include "dataset_flags.h"
 #include "factors/loss_factory.h"
 #include "odometry/frontend/lidar_projection.h"
 #include "odometry/frontend/point_selector.h"
 #include "problems/tracking_problem.h"
-#include "dataset_flags.h"
 #include "tool_common.h"
 
 DEFINE_string(sequence, "", "Dataset folder (see --format). Required.");

@@ -9,8 +9,8 @@
 #include <iostream>
 #include <sstream>
 
-#include "core/errors.h"
-#include "core/number_text.h"
+#include "common/errors.h"
+#include "common/parse_number.h"
 
 // gflags defines these in its own library.
 DECLARE_bool(help);

@@ -12,10 +12,10 @@
 #include <unordered_map>
 #include <vector>
 
-#include "core/errors.h"
-#include "core/lidar_deskew.h"
-#include "core/lidar_scan.h"
-#include "core/se3.h"
+#include "common/errors.h"
+#include "geometry/se3.h"
+#include "lidar/lidar_deskew.h"
+#include "lidar/lidar_scan.h"
 
 namespace pdlvo {
 namespace {

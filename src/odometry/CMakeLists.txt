@@ -13,4 +13,4 @@ add_library(pdlvo_odometry
   trajectory_plot.cc
 )
 target_include_directories(pdlvo_odometry PUBLIC ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(pdlvo_odometry PUBLIC pdlvo_problems pdlvo_core Threads::Threads)
+target_link_libraries(pdlvo_odometry PUBLIC pdlvo_problems pdlvo_io pdlvo_evaluation Threads::Threads)

@@ -8,7 +8,7 @@
 #include <optional>
 #include <thread>
 
-#include "core/dataset.h"
+#include "io/dataset.h"
 
 namespace pdlvo {
 

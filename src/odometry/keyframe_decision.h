@@ -5,8 +5,8 @@
 #include <Eigen/Geometry>
 #include <vector>
 
-#include "core/depth_point.h"
-#include "core/rig.h"
+#include "camera/depth_point.h"
+#include "camera/rig.h"
 #include "problems/brightness.h"
 
 namespace pdlvo {

@@ -2,8 +2,8 @@
 
 #include <cstdio>
 
-#include "core/errors.h"
-#include "core/lidar_scan_io.h"
+#include "common/errors.h"
+#include "lidar/lidar_scan_io.h"
 
 namespace pdlvo {
 

@@ -3,7 +3,7 @@
 #include <chrono>
 #include <utility>
 
-#include "core/se3.h"
+#include "geometry/se3.h"
 
 namespace pdlvo {
 

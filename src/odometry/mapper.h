@@ -13,7 +13,7 @@
 #include <thread>
 #include <vector>
 
-#include "core/rig.h"
+#include "camera/rig.h"
 #include "problems/window_ba.h"
 
 namespace pdlvo {

@@ -4,7 +4,7 @@
 #include <chrono>
 #include <cmath>
 
-#include "core/image_sampler.h"
+#include "image/image_sampler.h"
 
 namespace pdlvo {
 namespace {

@@ -10,10 +10,10 @@
 #include <optional>
 #include <vector>
 
-#include "core/frame.h"
-#include "core/image_pyramid.h"
-#include "core/rig.h"
-#include "core/trajectory.h"
+#include "camera/rig.h"
+#include "geometry/trajectory.h"
+#include "image/image_pyramid.h"
+#include "io/frame.h"
 #include "odometry/frontend/lidar_projection.h"
 #include "odometry/frontend/point_selector.h"
 #include "odometry/keyframe_decision.h"

@@ -6,8 +6,8 @@
 #include <fstream>
 #include <limits>
 
-#include "core/file_bytes.h"
-#include "core/yaml_util.h"
+#include "common/read_file.h"
+#include "common/yaml_util.h"
 #include "factors/loss_factory.h"
 
 namespace pdlvo {

@@ -6,9 +6,9 @@
 #include <filesystem>
 #include <limits>
 
-#include "core/errors.h"
-#include "core/json_writer.h"
-#include "core/trajectory_io.h"
+#include "common/errors.h"
+#include "common/json_writer.h"
+#include "io/trajectory_io.h"
 #include "odometry/frame_read_ahead.h"
 #include "odometry/keyframe_map.h"
 #include "odometry/trajectory_plot.h"

@@ -9,7 +9,7 @@
 #include <optional>
 #include <string>
 
-#include "core/dataset.h"
+#include "io/dataset.h"
 #include "odometry/odometry.h"
 #include "odometry/trajectory_evaluation.h"
 

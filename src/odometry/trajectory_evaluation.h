@@ -5,9 +5,9 @@
 #include <optional>
 #include <vector>
 
-#include "core/trajectory.h"
-#include "core/trajectory_association.h"
-#include "core/trajectory_metrics.h"
+#include "evaluation/trajectory_association.h"
+#include "evaluation/trajectory_metrics.h"
+#include "geometry/trajectory.h"
 
 namespace pdlvo {
 

@@ -9,7 +9,7 @@
 #include <cstdio>
 #include <limits>
 
-#include "core/errors.h"
+#include "common/errors.h"
 
 namespace pdlvo {
 namespace {

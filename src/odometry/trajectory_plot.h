@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "core/trajectory.h"
+#include "geometry/trajectory.h"
 #include "odometry/trajectory_evaluation.h"
 
 namespace pdlvo {

@@ -11,4 +11,4 @@ add_library(pdlvo_synthetic
   nclt_writer.cc
 )
 target_include_directories(pdlvo_synthetic PUBLIC ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(pdlvo_synthetic PUBLIC pdlvo_core)
+target_link_libraries(pdlvo_synthetic PUBLIC pdlvo_io)

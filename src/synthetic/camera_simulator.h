@@ -7,9 +7,9 @@
 #include <random>
 #include <vector>
 
-#include "core/image.h"
-#include "core/pinhole_camera.h"
-#include "core/se3.h"
+#include "camera/pinhole_camera.h"
+#include "geometry/se3.h"
+#include "image/image.h"
 #include "synthetic/scene.h"
 
 namespace pdlvo::synthetic {

@@ -5,8 +5,8 @@
 #include <random>
 #include <vector>
 
-#include "core/lidar_scan.h"
-#include "core/se3.h"
+#include "geometry/se3.h"
+#include "lidar/lidar_scan.h"
 #include "synthetic/scene.h"
 
 namespace pdlvo::synthetic {

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <random>
 
-#include "core/se3.h"
+#include "geometry/se3.h"
 
 namespace pdlvo::synthetic {
 namespace {

@@ -9,9 +9,9 @@
 #include <filesystem>
 #include <vector>
 
-#include "core/errors.h"
-#include "core/image.h"
-#include "core/ssc_pose.h"
+#include "common/errors.h"
+#include "geometry/xyz_rpy_pose.h"
+#include "image/image.h"
 
 namespace pdlvo::synthetic {
 
@@ -72,7 +72,7 @@ std::int64_t NcltWriter::Utime(double timestamp) { return std::llround(timestamp
 Eigen::Isometry3d NcltWriter::T_body_lb3() {
   Vector6d x_body_lb3;
   x_body_lb3 << 0.035, 0.002, -1.23, -179.93, -0.23, 0.50;
-  return SscDegreesToIsometry(x_body_lb3);
+  return XyzRpyDegreesToIsometry(x_body_lb3);
 }
 
 Eigen::Matrix3d NcltWriter::R_upright_raw() {
@@ -127,7 +127,7 @@ void NcltWriter::WriteCamParams(int camera) const {
   WriteTextFile((params / ("K_cam" + k + ".csv")).string(),
                 Format(row, raw.fx, 0.0, raw.cx) + Format(row, 0.0, raw.fy, raw.cy) + Format(row, 0.0, 0.0, 1.0));
 
-  const Vector6d x = IsometryToSscDegrees(T_lb3_raw(cam));
+  const Vector6d x = IsometryToXyzRpyDegrees(T_lb3_raw(cam));
   WriteTextFile((params / ("x_lb3_c" + k + ".csv")).string(),
                 Format("%.10f, %.10f, %.10f, ", x[0], x[1], x[2]) + Format("%.10f, %.10f, %.10f\n", x[3], x[4], x[5]));
 
@@ -198,7 +198,7 @@ void NcltWriter::WriteFrame(const Frame& frame, const Eigen::Isometry3d& T_w_bod
 
   WriteScan(frame.scan, ScanPath(utime));
 
-  const Vector6d x = IsometryToSsc(T_w_body);
+  const Vector6d x = IsometryToXyzRpy(T_w_body);
   char line[256];
   std::snprintf(line, sizeof line, "%lld,%.10f,%.10f,%.10f,%.10f,%.10f,%.10f\n", static_cast<long long>(utime), x[0],
                 x[1], x[2], x[3], x[4], x[5]);

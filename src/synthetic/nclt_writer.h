@@ -42,7 +42,7 @@
 //   lines of three numbers separated by ", " (numpy.loadtxt(delimiter=',')).
 //
 // * x_lb3_c<k>.csv: one line "x, y, z, roll, pitch, yaw" (metres, DEGREES, SSC:
-//   R = Rz(yaw) Ry(pitch) Rx(roll), see core/ssc_pose.h): the pose of RAW
+//   R = Rz(yaw) Ry(pitch) Rx(roll), see geometry/xyz_rpy_pose.h): the pose of RAW
 //   camera k in the Ladybug3 frame,
 //     T_lb3_c = T_body_lb3^-1 * T_body_cam_upright * R_upright_raw,
 //   with T_body_lb3 = SSC(x_body_lb3), x_body_lb3 = [0.035, 0.002, -1.23,
@@ -85,8 +85,8 @@
 #include <optional>
 #include <string>
 
-#include "core/frame.h"
-#include "core/rig.h"
+#include "camera/rig.h"
+#include "io/frame.h"
 
 namespace pdlvo::synthetic {
 

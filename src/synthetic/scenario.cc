@@ -3,9 +3,9 @@
 #include <cmath>
 #include <filesystem>
 
-#include "core/errors.h"
-#include "core/file_bytes.h"
-#include "core/yaml_util.h"
+#include "common/errors.h"
+#include "common/read_file.h"
+#include "common/yaml_util.h"
 
 namespace pdlvo::synthetic {
 namespace {

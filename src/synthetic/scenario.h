@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "core/rig.h"
+#include "camera/rig.h"
 #include "synthetic/camera_simulator.h"
 #include "synthetic/lidar_simulator.h"
 #include "synthetic/motion.h"

@@ -4,9 +4,9 @@
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 
-#include "core/errors.h"
-#include "core/sequence.h"
-#include "core/trajectory_io.h"
+#include "common/errors.h"
+#include "io/sequence.h"
+#include "io/trajectory_io.h"
 #include "synthetic/camera_simulator.h"
 #include "synthetic/lidar_simulator.h"
 #include "synthetic/nclt_writer.h"

@@ -6,7 +6,7 @@
 #include <functional>
 #include <string>
 
-#include "core/rig.h"
+#include "camera/rig.h"
 #include "synthetic/scenario.h"
 
 namespace pdlvo::synthetic {

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "core/errors.h"
+#include "common/errors.h"
 
 namespace pdlvo {
 namespace {

@@ -6,8 +6,8 @@
 #include <Eigen/Eigenvalues>
 #include <random>
 
-#include "core/errors.h"
-#include "core/pose_manifold.h"
+#include "common/errors.h"
+#include "geometry/pose_manifold.h"
 #include "testing/random_pose.h"
 
 namespace pdlvo {

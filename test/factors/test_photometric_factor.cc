@@ -5,7 +5,7 @@
 
 #include <random>
 
-#include "core/pose_manifold.h"
+#include "geometry/pose_manifold.h"
 #include "testing/photometric_fixture.h"
 #include "testing/random_pose.h"
 

@@ -6,8 +6,8 @@
 
 #include <random>
 
-#include "core/pose_manifold.h"
 #include "factors/loss_factory.h"
+#include "geometry/pose_manifold.h"
 #include "testing/photometric_fixture.h"
 
 namespace pdlvo {

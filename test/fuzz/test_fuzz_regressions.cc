@@ -9,14 +9,14 @@
 #include <string>
 #include <vector>
 
-#include "core/errors.h"
-#include "core/file_bytes.h"
-#include "core/kitti_raw_reader.h"
-#include "core/lidar_scan_io.h"
-#include "core/nclt_reader.h"
-#include "core/rig.h"
-#include "core/sequence.h"
-#include "core/trajectory_io.h"
+#include "camera/rig.h"
+#include "common/errors.h"
+#include "common/read_file.h"
+#include "io/kitti_raw_reader.h"
+#include "io/nclt_reader.h"
+#include "io/sequence.h"
+#include "io/trajectory_io.h"
+#include "lidar/lidar_scan_io.h"
 #include "odometry/odometry_config.h"
 #include "synthetic/scenario.h"
 

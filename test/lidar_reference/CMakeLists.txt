@@ -1,4 +1,4 @@
-pdlvo_add_gtest(test_lidar_odometry SOURCES test_lidar_odometry.cc LIBS pdlvo_lidar_reference pdlvo_synthetic)
+pdlvo_add_gtest(test_lidar_odometry SOURCES test_lidar_odometry.cc LIBS pdlvo_lidar_reference pdlvo_synthetic pdlvo_evaluation)
 add_dependencies(test_lidar_odometry pdlvo_lidar_odometry)
-pdlvo_add_gtest(test_kitti_agreement SOURCES test_kitti_agreement.cc LIBS pdlvo_core)
+pdlvo_add_gtest(test_kitti_agreement SOURCES test_kitti_agreement.cc LIBS pdlvo_io pdlvo_evaluation)
 add_dependencies(test_kitti_agreement pdlvo_lidar_odometry pdlvo_run)

@@ -9,9 +9,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/trajectory_association.h"
-#include "core/trajectory_io.h"
-#include "core/trajectory_metrics.h"
+#include "evaluation/trajectory_association.h"
+#include "evaluation/trajectory_metrics.h"
+#include "io/trajectory_io.h"
 #include "testing/flat_json.h"
 #include "testing/temp_dir.h"
 

@@ -9,12 +9,13 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/errors.h"
-#include "core/sequence.h"
-#include "core/trajectory_association.h"
-#include "core/trajectory_io.h"
-#include "core/trajectory_metrics.h"
+#include "common/errors.h"
+#include "evaluation/trajectory_association.h"
+#include "evaluation/trajectory_metrics.h"
+#include "io/sequence.h"
+#include "io/trajectory_io.h"
 #include "synthetic/synthesizer.h"
+#include "testing/rendered_sequence.h"
 #include "testing/temp_dir.h"
 
 namespace pdlvo {
@@ -26,17 +27,8 @@ constexpr int kFrames = 60;
 // at quarter size: the LiDAR sweeps do not depend on the image size, and the
 // small images keep the rendering short. (The world is laid out around the
 // frames rendered: a 30-frame campus has fewer structures across the path.)
-struct Rendered {
-  explicit Rendered(int frames) {
-    synthetic::SynthesisOptions options;
-    options.frames = frames;
-    options.scale = 0.25;
-    synthetic::SynthesizeSequence(synthetic::ReadScenarioYaml(PDLVO_DATA_DIR "/scenarios/campus_day.yaml"),
-                                  dir.File("seq"), options);
-    reader = std::make_unique<SequenceReader>(dir.File("seq"));
-  }
-  testing::TempDir dir;
-  std::unique_ptr<SequenceReader> reader;
+struct Rendered : testing::RenderedSequence {
+  explicit Rendered(int frames) : RenderedSequence("campus_day", frames, 0.25) {}
 };
 
 const Rendered& Campus() {

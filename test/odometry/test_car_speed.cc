@@ -6,9 +6,9 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "core/sequence.h"
-#include "core/trajectory_association.h"
-#include "core/trajectory_metrics.h"
+#include "evaluation/trajectory_association.h"
+#include "evaluation/trajectory_metrics.h"
+#include "io/sequence.h"
 #include "odometry/odometry.h"
 #include "synthetic/synthesizer.h"
 #include "testing/temp_dir.h"

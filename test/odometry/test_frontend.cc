@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 
-#include "core/sequence.h"
+#include "io/sequence.h"
 #include "odometry/frontend/depth_evaluation.h"
 #include "odometry/frontend/lidar_projection.h"
 #include "odometry/frontend/point_selector.h"

@@ -10,9 +10,9 @@
 #include <filesystem>
 #include <limits>
 
-#include "core/image_sampler.h"
-#include "core/lidar_scan_io.h"
-#include "core/sequence.h"
+#include "image/image_sampler.h"
+#include "io/sequence.h"
+#include "lidar/lidar_scan_io.h"
 #include "odometry/frontend/depth_evaluation.h"
 #include "odometry/odometry.h"
 #include "synthetic/synthesizer.h"

@@ -6,25 +6,19 @@
 #include <filesystem>
 #include <fstream>
 
-#include "core/sequence.h"
-#include "core/trajectory_association.h"
-#include "core/trajectory_io.h"
-#include "core/trajectory_metrics.h"
+#include "evaluation/trajectory_association.h"
+#include "evaluation/trajectory_metrics.h"
+#include "io/sequence.h"
+#include "io/trajectory_io.h"
 #include "synthetic/synthesizer.h"
+#include "testing/rendered_sequence.h"
 #include "testing/temp_dir.h"
 
 namespace pdlvo {
 namespace {
 
-struct Rendered {
-  Rendered(int frames) {
-    synthetic::SynthesisOptions options;
-    options.frames = frames;
-    options.scale = 0.5;
-    synthetic::SynthesizeSequence(synthetic::ReadScenarioYaml(PDLVO_DATA_DIR "/scenarios/campus_day.yaml"),
-                                  dir.File("seq"), options);
-    reader = std::make_unique<SequenceReader>(dir.File("seq"));
-  }
+struct Rendered : testing::RenderedSequence {
+  explicit Rendered(int frames) : RenderedSequence("campus_day", frames, 0.5) {}
   std::vector<FrameResult> Results(int frames, const OdometryOptions& options) const {
     Odometry odometry(reader->rig(), options);
     std::vector<FrameResult> results;
@@ -40,8 +34,6 @@ struct Rendered {
     }
     return estimate;
   }
-  testing::TempDir dir;
-  std::unique_ptr<SequenceReader> reader;
 };
 
 const Rendered& Campus() {

@@ -7,7 +7,7 @@
 #include <functional>
 #include <sstream>
 
-#include "core/errors.h"
+#include "common/errors.h"
 #include "testing/temp_dir.h"
 
 namespace pdlvo {

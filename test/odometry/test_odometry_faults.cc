@@ -9,11 +9,11 @@
 #include <regex>
 #include <sstream>
 
-#include "core/image.h"
-#include "core/lidar_scan_io.h"
-#include "core/sequence.h"
-#include "core/trajectory_association.h"
-#include "core/trajectory_metrics.h"
+#include "evaluation/trajectory_association.h"
+#include "evaluation/trajectory_metrics.h"
+#include "image/image.h"
+#include "io/sequence.h"
+#include "lidar/lidar_scan_io.h"
 #include "odometry/odometry.h"
 #include "synthetic/synthesizer.h"
 #include "testing/temp_dir.h"

@@ -10,15 +10,14 @@
 #include <random>
 #include <sstream>
 
-#include "core/sequence.h"
-#include "core/trajectory_io.h"
+#include "io/trajectory_io.h"
 #include "odometry/frame_read_ahead.h"
 #include "odometry/frontend/lidar_projection.h"
 #include "odometry/frontend/point_selector.h"
 #include "odometry/mapper.h"
-#include "synthetic/synthesizer.h"
 #include "testing/flat_json.h"
 #include "testing/random_pose.h"
+#include "testing/rendered_sequence.h"
 #include "testing/temp_dir.h"
 
 namespace pdlvo {
@@ -27,21 +26,8 @@ namespace {
 constexpr int kFrames = 16;
 
 // campus_day, kFrames frames at half size, rendered once for all tests.
-struct Rendered {
-  Rendered() {
-    synthetic::SynthesisOptions options;
-    options.frames = kFrames;
-    options.scale = 0.5;
-    synthetic::SynthesizeSequence(synthetic::ReadScenarioYaml(PDLVO_DATA_DIR "/scenarios/campus_day.yaml"),
-                                  dir.File("seq"), options);
-    reader = std::make_unique<SequenceReader>(dir.File("seq"));
-  }
-  testing::TempDir dir;
-  std::unique_ptr<SequenceReader> reader;
-};
-
 const SequenceReader& Sequence() {
-  static const Rendered rendered;
+  static const testing::RenderedSequence rendered("campus_day", kFrames, 0.5);
   return *rendered.reader;
 }
 

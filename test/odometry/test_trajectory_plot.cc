@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "core/errors.h"
+#include "common/errors.h"
 #include "testing/temp_dir.h"
 
 namespace pdlvo {

@@ -4,7 +4,7 @@
 
 #include <random>
 
-#include "core/sequence.h"
+#include "io/sequence.h"
 #include "odometry/frontend/lidar_projection.h"
 #include "odometry/frontend/point_selector.h"
 #include "synthetic/synthesizer.h"

@@ -7,8 +7,8 @@
 #include <map>
 #include <random>
 
-#include "core/sequence.h"
-#include "core/trajectory_metrics.h"
+#include "evaluation/trajectory_metrics.h"
+#include "io/sequence.h"
 #include "odometry/frontend/lidar_projection.h"
 #include "odometry/frontend/point_selector.h"
 #include "problems/window_ba.h"

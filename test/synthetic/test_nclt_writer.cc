@@ -18,8 +18,8 @@
 #include <sstream>
 #include <vector>
 
-#include "core/errors.h"
-#include "core/rig.h"
+#include "camera/rig.h"
+#include "common/errors.h"
 #include "testing/temp_dir.h"
 
 namespace pdlvo::synthetic {

@@ -8,8 +8,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <random>
 
-#include "core/errors.h"
-#include "core/sequence.h"
+#include "common/errors.h"
+#include "io/sequence.h"
 #include "synthetic/camera_simulator.h"
 #include "synthetic/world.h"
 #include "testing/temp_dir.h"

@@ -3,7 +3,7 @@
 #include <functional>
 #include <string>
 
-#include "core/errors.h"
+#include "common/errors.h"
 
 namespace pdlvo::testing {
 

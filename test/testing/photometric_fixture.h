@@ -9,9 +9,9 @@
 #include <random>
 #include <utility>
 
-#include "core/image.h"
-#include "core/se3.h"
 #include "factors/photometric_observation.h"
+#include "geometry/se3.h"
+#include "image/image.h"
 #include "testing/random_pose.h"
 
 namespace pdlvo {

@@ -2,7 +2,7 @@
 // Seeded random states for tests.
 #include <random>
 
-#include "core/se3.h"
+#include "geometry/se3.h"
 
 namespace pdlvo::testing {
 

@@ -10,11 +10,11 @@
 #include <sstream>
 #include <string>
 
-#include "core/errors.h"
-#include "core/json_writer.h"
-#include "core/trajectory_association.h"
-#include "core/trajectory_io.h"
-#include "core/trajectory_metrics.h"
+#include "common/errors.h"
+#include "common/json_writer.h"
+#include "evaluation/trajectory_association.h"
+#include "evaluation/trajectory_metrics.h"
+#include "io/trajectory_io.h"
 #include "testing/flat_json.h"
 #include "testing/temp_dir.h"
 

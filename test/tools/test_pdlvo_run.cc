@@ -12,8 +12,8 @@
 #include <map>
 #include <sstream>
 
-#include "core/lidar_scan_io.h"
-#include "core/trajectory_io.h"
+#include "io/trajectory_io.h"
+#include "lidar/lidar_scan_io.h"
 #include "odometry/odometry_config.h"
 #include "synthetic/synthesizer.h"
 #include "testing/flat_json.h"

@@ -3,7 +3,7 @@
 #include <gflags/gflags.h>
 #include <gtest/gtest.h>
 
-#include "core/errors.h"
+#include "common/errors.h"
 
 DEFINE_bool(test_switch, true, "A flag for the tests.");
 DEFINE_int32(test_count, 3, "A flag for the tests.");

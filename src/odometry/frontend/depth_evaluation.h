@@ -5,7 +5,7 @@
 
 #include <vector>
 
-#include "core/depth_point.h"
+#include "camera/depth_point.h"
 
 namespace pdlvo {
 

@@ -4,10 +4,10 @@
 // image and its mask, and not hidden behind a nearer surface.
 #include <vector>
 
-#include "core/lidar_deskew.h"
-#include "core/lidar_scan.h"
-#include "core/rig.h"
-#include "core/se3.h"
+#include "camera/rig.h"
+#include "geometry/se3.h"
+#include "lidar/lidar_deskew.h"
+#include "lidar/lidar_scan.h"
 
 namespace pdlvo {
 

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <numeric>
 
-#include "core/image_sampler.h"
-#include "core/median.h"
+#include "common/median.h"
+#include "image/image_sampler.h"
 #include "odometry/frontend/pixel_buckets.h"
 
 namespace pdlvo {

@@ -12,9 +12,9 @@
 // grid cell, with the cell size chosen to meet the camera's quota.
 #include <vector>
 
-#include "core/depth_point.h"
-#include "core/image.h"
-#include "core/rig.h"
+#include "camera/depth_point.h"
+#include "camera/rig.h"
+#include "image/image.h"
 #include "odometry/frontend/lidar_projection.h"
 
 namespace pdlvo {

@@ -1,0 +1,71 @@
+#include "image/image.h"
+
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "common/errors.h"
+
+namespace pdlvo {
+
+ImageF ReadGrayImage(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw FileError(path, "image file does not exist");
+  const cv::Mat raw = cv::imread(path, cv::IMREAD_UNCHANGED);
+  if (raw.empty()) throw FileError(path, "cannot decode image (corrupt, truncated or not an image)");
+  if (raw.depth() != CV_8U) throw FileError(path, "expected an 8-bit image");
+  cv::Mat1b gray;
+  if (raw.channels() == 1) {
+    gray = raw;
+  } else if (raw.channels() == 3) {
+    cv::cvtColor(raw, gray, cv::COLOR_BGR2GRAY);
+  } else if (raw.channels() == 4) {
+    cv::cvtColor(raw, gray, cv::COLOR_BGRA2GRAY);
+  } else {
+    throw FileError(path, "unsupported number of channels: " + std::to_string(raw.channels()));
+  }
+  return ToFloat(gray);
+}
+
+cv::Mat1b ToGray8(const ImageF& image) {
+  cv::Mat1b out;
+  image.convertTo(out, CV_8U);  // rounds to nearest and saturates
+  return out;
+}
+
+ImageF ToFloat(const cv::Mat1b& image) {
+  ImageF out;
+  image.convertTo(out, CV_32F);
+  return out;
+}
+
+void WriteGrayPng(const ImageF& image, const std::string& path) {
+  bool ok = false;
+  try {
+    ok = cv::imwrite(path, ToGray8(image));
+  } catch (const cv::Exception& e) {
+    throw FileError(path, std::string("cannot write image: ") + e.what());
+  }
+  if (!ok) throw FileError(path, "cannot write image");
+}
+
+void ComputeGradients(const ImageF& image, ImageF* gx, ImageF* gy) {
+  const int w = image.cols, h = image.rows;
+  gx->create(h, w);
+  gy->create(h, w);
+  for (int y = 0; y < h; ++y) {
+    const float* row = image.ptr<float>(y);
+    const float* up = image.ptr<float>(std::max(y - 1, 0));
+    const float* down = image.ptr<float>(std::min(y + 1, h - 1));
+    const float dy_scale = (y == 0 || y == h - 1) ? 1.0f : 0.5f;
+    float* ox = gx->ptr<float>(y);
+    float* oy = gy->ptr<float>(y);
+    for (int x = 0; x < w; ++x) {
+      const int xl = std::max(x - 1, 0), xr = std::min(x + 1, w - 1);
+      const float dx_scale = (x == 0 || x == w - 1) ? 1.0f : 0.5f;
+      ox[x] = w > 1 ? dx_scale * (row[xr] - row[xl]) : 0.0f;
+      oy[x] = h > 1 ? dy_scale * (down[x] - up[x]) : 0.0f;
+    }
+  }
+}
+
+}  // namespace pdlvo

@@ -1,0 +1,1 @@
+pdlvo_add_gtest(test_median SOURCES test_median.cc LIBS pdlvo_common)

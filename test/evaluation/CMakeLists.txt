@@ -1,0 +1,2 @@
+pdlvo_add_gtest(test_umeyama SOURCES test_umeyama.cc LIBS pdlvo_evaluation)
+pdlvo_add_gtest(test_trajectory_metrics SOURCES test_trajectory_metrics.cc LIBS pdlvo_evaluation pdlvo_io)

@@ -1,0 +1,8 @@
+pdlvo_add_gtest(test_sequence SOURCES test_sequence.cc LIBS pdlvo_io)
+pdlvo_add_gtest(test_open_dataset SOURCES test_open_dataset.cc LIBS pdlvo_io)
+pdlvo_add_gtest(test_kitti_raw_reader SOURCES test_kitti_raw_reader.cc LIBS pdlvo_io)
+pdlvo_add_gtest(test_nclt_reader SOURCES test_nclt_reader.cc LIBS pdlvo_io pdlvo_synthetic)
+pdlvo_add_gtest(test_ford_reader SOURCES test_ford_reader.cc LIBS pdlvo_io)
+pdlvo_add_gtest(test_trajectory_io SOURCES test_trajectory_io.cc LIBS pdlvo_io)
+pdlvo_add_gtest(test_kalibr_import SOURCES test_kalibr_import.cc LIBS pdlvo_io)
+add_dependencies(test_kalibr_import pdlvo_import_rig)
