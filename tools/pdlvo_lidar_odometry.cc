@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <memory>
 #include <optional>
 
 #include "common/errors.h"
@@ -19,6 +20,9 @@
 DEFINE_string(sequence, "", "Dataset folder (see --format). Required.");
 DEFINE_string(out, "", "Output trajectory: T_w_body of every frame, TUM, flushed frame by frame. Required.");
 DEFINE_string(json, "", "If set, also write the summary as a JSON object to this file.");
+DEFINE_string(frames_csv, "",
+              "If set, also write one line per frame: index, t, converged, keyframe, fitness (m^2), scan_points "
+              "(after cropping and voxel filtering), registered_points (without the moving ones), map_points.");
 DEFINE_string(method, "gicp", "Scan-to-map registration: gicp (PCL's generalized ICP) or ndt.");
 DEFINE_double(voxel_m, 0.5, "Voxel size (m) of the filtered scans that are registered.");
 DEFINE_double(map_voxel_m, 0.25, "Voxel size (m) of the local map (finer than --voxel_m: better surface covariances).");
@@ -31,6 +35,12 @@ DEFINE_double(max_correspondence_m, 2.0, "gicp: the farthest point pair used (al
 DEFINE_int32(covariance_neighbours, 20, "gicp: neighbours of a point's surface covariance.");
 DEFINE_double(ndt_resolution_m, 1.0, "ndt: cell size (m).");
 DEFINE_int32(max_iterations, 40, "Registration iterations per scan, at most.");
+DEFINE_bool(reject_moving, true,
+            "Register each scan twice, the second time with only the voxels whose first return the last keyframe's "
+            "scan confirms (traffic and other moving things left out); only those enter the map.");
+DEFINE_double(static_tolerance_m, 0.1, "--reject_moving: a return is confirmed by one of the keyframe's within "
+              "max(--static_tolerance_m, --static_tolerance_per_m * range) ...");
+DEFINE_double(static_tolerance_per_m, 0.01, "... (per metre of range: the beams spread).");
 DEFINE_int32(start_frame, 0, "First frame (0-based position among the dataset's frames).");
 DEFINE_int32(max_frames, -1, "At most this many frames (default: all).");
 
@@ -56,6 +66,9 @@ pdlvo::LidarOdometryOptions OptionsFromFlags() {
   o.covariance_neighbours = FLAGS_covariance_neighbours;
   o.ndt_resolution_m = FLAGS_ndt_resolution_m;
   o.max_iterations = FLAGS_max_iterations;
+  o.reject_moving = FLAGS_reject_moving;
+  o.static_tolerance_m = FLAGS_static_tolerance_m;
+  o.static_tolerance_per_m = FLAGS_static_tolerance_per_m;
   try {
     pdlvo::CheckLidarOdometryOptions(o);
   } catch (const pdlvo::InputError& e) {
@@ -88,6 +101,12 @@ int main(int argc, char** argv) {
 
     pdlvo::LidarOdometry odometry(dataset->rig().T_body_lidar, options);
     pdlvo::TumTrajectoryWriter writer(FLAGS_out);
+    const std::unique_ptr<std::FILE, int (*)(std::FILE*)> frames_csv(
+        FLAGS_frames_csv.empty() ? nullptr : std::fopen(FLAGS_frames_csv.c_str(), "w"), &std::fclose);
+    if (!FLAGS_frames_csv.empty() && !frames_csv)
+      throw pdlvo::FileError(FLAGS_frames_csv, "cannot open for writing");
+    if (frames_csv)
+      std::fprintf(frames_csv.get(), "frame,t,converged,keyframe,fitness_m2,scan_points,registered_points,map_points\n");
     pdlvo::Trajectory estimate;
     int keyframes = 0, predicted = 0;
     double fitness_sum = 0.0;
@@ -110,6 +129,11 @@ int main(int argc, char** argv) {
         } catch (const pdlvo::InputError& e) {
           throw pdlvo::InputError(dataset->dir() + ": frame " + std::to_string(frame.index) + ": " + e.what());
         }
+      }
+      if (frames_csv) {
+        std::fprintf(frames_csv.get(), "%d,%.9f,%d,%d,%.6f,%d,%d,%d\n", frame.index, frame.timestamp, r.converged,
+                     r.keyframe, r.fitness, r.scan_points, r.registered_points, r.map_points);
+        std::fflush(frames_csv.get());
       }
       keyframes += r.keyframe;
       fitness_sum += r.fitness;

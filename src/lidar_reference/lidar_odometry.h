@@ -3,8 +3,9 @@
 // reference where a sequence has no ground truth: every scan (range-cropped,
 // voxel-filtered, in the body frame) is registered to a local map made of the
 // last N keyframe scans in the world frame, starting from a constant-velocity
-// guess. Registration is PCL's GICP (default) or NDT. The world frame is the
-// body frame of the first scan, as for the visual odometry.
+// guess, then again without the returns that moved since the last keyframe
+// (reject_moving). Registration is PCL's GICP (default) or NDT. The world
+// frame is the body frame of the first scan, as for the visual odometry.
 //
 // PCL stays behind this interface (its types appear only in the .cc).
 #include <Eigen/Geometry>
@@ -34,6 +35,13 @@ struct LidarOdometryOptions {
   int covariance_neighbours = 20;     // GICP: neighbours of a point's surface covariance
   double ndt_resolution_m = 1.0;      // NDT: cell size
   int max_iterations = 40;
+  // Moving returns (traffic): a scan is registered once, then again with only
+  // the voxels whose first return the last keyframe's scan confirms at that
+  // first estimate (a return of it within max(static_tolerance_m,
+  // static_tolerance_per_m * range)); only those enter the map.
+  bool reject_moving = true;
+  double static_tolerance_m = 0.1;
+  double static_tolerance_per_m = 0.01;
 };
 
 // Raises InputError (naming the option) on a non-positive size, count or range.
@@ -45,6 +53,7 @@ struct LidarFrameResult {
   double fitness = 0.0;    // mean squared distance (m^2) of the registered scan to the map
   bool keyframe = false;   // the scan joined the local map
   int scan_points = 0;     // after cropping and voxel filtering
+  int registered_points = 0;  // of those, registered (with reject_moving: the static ones)
   int map_points = 0;      // of the local map it was registered to
 };
 

@@ -55,12 +55,13 @@ TEST(KittiAgreement, VisualOdometryAgreesWithTheLidarReference) {
   const double length_ratio = PathLength(visual) / PathLength(lidar);
   std::printf("KITTI 78 frames: visual vs LiDAR APE rmse %.4f m (%.2f%% of %.2f m), max %.4f m, path ratio %.3f\n",
               ape.stats.rmse, ape.rmse_percent, ape.path_length_m, ape.stats.max, length_ratio);
-  // Measured: rmse 0.080 m (0.96% of 8.41 m), max 0.237 m, ratio 0.955 (the visual run 4.5% shorter).
-  // The LiDAR path itself moves by 1% with its options (8.36-8.49 m); the bounds leave about twice
-  // the measured disagreement, and a visual run that lost scale or track fails them.
+  // Measured: rmse 0.047 m, max 0.102 m, path ratio 0.955. Without leaving out the moving returns
+  // (--reject_moving=false) the LiDAR reference is pulled by the traffic: rmse 0.080 m, max
+  // 0.237 m, which these bounds fail; its path stays long from a few centimetres of jitter per
+  // frame while the car stands, which the ratio's bounds allow.
   EXPECT_GT(ape.path_length_m, 7.5);
-  EXPECT_LT(ape.stats.rmse, 0.15);
-  EXPECT_LT(ape.stats.max, 0.40);
+  EXPECT_LT(ape.stats.rmse, 0.065);
+  EXPECT_LT(ape.stats.max, 0.16);
   EXPECT_GT(length_ratio, 0.88);
   EXPECT_LT(length_ratio, 1.05);
 }

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -112,6 +113,54 @@ void ExpectRecoversKnownMotion(RegistrationMethod method) {
 }
 
 TEST(LidarOdometry, GicpRecoversAKnownMotion) { ExpectRecoversKnownMotion(RegistrationMethod::kGicp); }
+
+// `scan` with ten people-sized boxes (0.6 x 0.6 x 1.8 m, their surfaces
+// sampled every 5 cm) on a circle of 6 m around the LiDAR, each moved
+// `walked_m` along the circle.
+LidarScan WithPedestrians(const LidarScan& scan, double walked_m) {
+  LidarScan out = scan;
+  for (int k = 0; k < 10; ++k) {
+    const double angle = 2.0 * M_PI * k / 10.0 + walked_m / 6.0;
+    const Eigen::Vector3d centre(6.0 * std::cos(angle), 6.0 * std::sin(angle), -0.5);
+    for (double u = -0.3; u <= 0.3; u += 0.05)
+      for (double z = -0.9; z <= 0.9; z += 0.05)
+        for (const Eigen::Vector3d& offset : {Eigen::Vector3d(u, -0.3, z), Eigen::Vector3d(u, 0.3, z),
+                                              Eigen::Vector3d(-0.3, u, z), Eigen::Vector3d(0.3, u, z)}) {
+          pcl::PointXYZI p;
+          p.getVector3fMap() = (centre + offset).cast<float>();
+          p.intensity = 0.0f;
+          out.points.push_back(p);
+          if (out.has_time()) out.time.push_back(0.0f);
+        }
+  }
+  return out;
+}
+
+// The LiDAR stands still while people walk 1 m: their returns are not
+// registered (the static world's are, all of them), and the pose stays.
+TEST(LidarOdometry, ReturnsThatMovedSinceTheKeyframeAreLeftOut) {
+  const SequenceReader& reader = *ShortCampus().reader;
+  const LidarScan scan = reader.ReadFrame(0).scan;
+  LidarOdometry quiet(reader.rig().T_body_lidar, LidarOdometryOptions());
+  quiet.Process(scan, 0.0);
+  const LidarFrameResult still = quiet.Process(scan, 0.1);
+  EXPECT_EQ(still.registered_points, still.scan_points);
+
+  LidarOdometry busy(reader.rig().T_body_lidar, LidarOdometryOptions());
+  busy.Process(WithPedestrians(scan, 0.0), 0.0);
+  const LidarFrameResult walked = busy.Process(WithPedestrians(scan, 1.0), 0.1);
+  std::printf("scan voxels %d alone, %d with the people, %d of them registered\n", still.scan_points,
+              walked.scan_points, walked.registered_points);
+  EXPECT_GT(walked.scan_points, still.scan_points + 100);  // the people are there
+  EXPECT_NEAR(walked.registered_points, still.scan_points, 0.01 * still.scan_points);
+  EXPECT_LT(walked.T_w_b.translation().norm(), 0.005);
+
+  LidarOdometryOptions keep_all;
+  keep_all.reject_moving = false;
+  LidarOdometry unfiltered(reader.rig().T_body_lidar, keep_all);
+  unfiltered.Process(WithPedestrians(scan, 0.0), 0.0);
+  EXPECT_EQ(unfiltered.Process(WithPedestrians(scan, 1.0), 0.1).registered_points, walked.scan_points);
+}
 
 TEST(LidarOdometry, IsDeterministic) {
   const Trajectory a = RunOdometry(LidarOdometryOptions(), 6), b = RunOdometry(LidarOdometryOptions(), 6);
