@@ -93,7 +93,8 @@ endif()
 set(PDLVO_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Read-only shared data")
 if(NOT EXISTS "${PDLVO_SHARED_DIR}/data")
   message(WARNING "No shared data at ${PDLVO_SHARED_DIR}/data (real KITTI, PandaSet, calibration and trajectory "
-                  "files): the tests that read them will fail. Set -DPDLVO_SHARED_DIR=<folder holding data/>.")
+                  "files): the tests that read them are skipped, each naming what it misses. Set "
+                  "-DPDLVO_SHARED_DIR=<folder holding data/>.")
 endif()
 set(PDLVO_DATA_DIR "${CMAKE_SOURCE_DIR}/data")
 

@@ -7,6 +7,7 @@
 
 #include "common/errors.h"
 #include "io/ncamera_import.h"
+#include "testing/shared_data.h"
 #include "testing/temp_dir.h"
 
 namespace pdlvo {
@@ -62,6 +63,7 @@ TEST(Rig, ReadsAHandWrittenFile) {
 }
 
 TEST(Rig, WriteReadRoundTrip) {
+  PDLVO_NEEDS_SHARED_DATA("calibration/nclt_ladybug3_ncamera_downscaled.yaml");
   testing::TempDir dir;
   Rig rig = ImportNCameraYaml(kNCameraFile, {});
   rig.description = "round trip";
@@ -169,6 +171,7 @@ TEST(Rig, MaskOfTheWrongSizeIsAnError) {
 }
 
 TEST(NCameraImport, ShippedNcltRigIsTheImportOfTheRealCalibration) {
+  PDLVO_NEEDS_SHARED_DATA("calibration/nclt_ladybug3_ncamera_downscaled.yaml");
   NCameraImportOptions options;
   options.camera_indices = {1, 2, 3, 4, 5};
   options.name_prefix = "lb3_cam";
@@ -215,6 +218,7 @@ TEST(NCameraImport, HorizontalCamerasLookAroundTheHorizon72DegreesApart) {
 }
 
 TEST(NCameraImport, BadInputIsAnErrorNamingTheFile) {
+  PDLVO_NEEDS_SHARED_DATA("calibration/nclt_ladybug3_ncamera_downscaled.yaml");
   auto message_of = [](const std::string& path, const NCameraImportOptions& options) {
     try {
       ImportNCameraYaml(path, options);

@@ -14,6 +14,7 @@
 #include "common/errors.h"
 #include "evaluation/trajectory_association.h"
 #include "io/trajectory_io.h"
+#include "testing/shared_data.h"
 
 namespace pdlvo {
 namespace {
@@ -374,6 +375,7 @@ TEST(TrajectoryMetrics, RpeOfAStretchedCopy) {
 // ACCEPTANCE. Expected values: evo v1.36.5, `evo_ape kitti KITTI_00_gt.txt
 // KITTI_00_ORB.txt -a`, as quoted in data/trajectories/README.md (6 decimals).
 TEST(TrajectoryMetrics, KittiApeMatchesEvo) {
+  PDLVO_NEEDS_SHARED_DATA("trajectories");
   const Trajectory gt = ReadKittiTrajectory(kTrajectories + "KITTI_00_gt.txt");
   const Trajectory orb = ReadKittiTrajectory(kTrajectories + "KITTI_00_ORB.txt");
   const ApeResult ape = ComputeApe(gt, orb, Alignment::kSE3);
@@ -391,6 +393,7 @@ TEST(TrajectoryMetrics, KittiApeMatchesEvo) {
 // KITTI Sim(3) APE and RPE over 100 m (a common evo_rpe use) against the
 // independent reference above.
 TEST(TrajectoryMetrics, KittiSim3ApeAndRpeMatchReference) {
+  PDLVO_NEEDS_SHARED_DATA("trajectories");
   const Trajectory gt = ReadKittiTrajectory(kTrajectories + "KITTI_00_gt.txt");
   const Trajectory est = ReadKittiTrajectory(kTrajectories + "KITTI_00_SPTAM.txt");
   const std::vector<size_t> ids = AllIds(gt.size());
@@ -415,6 +418,7 @@ TEST(TrajectoryMetrics, KittiSim3ApeAndRpeMatchReference) {
 // sse / rmse^2 = 0.143305 / 0.008119^2 = 2174 is the number of associated
 // pairs. The reference has one repeated timestamp (line 10863).
 TEST(TrajectoryMetrics, TumFr2DeskApeMatchesEvoOutput) {
+  PDLVO_NEEDS_SHARED_DATA("trajectories");
   const Trajectory gt = ReadTumTrajectory(kTrajectories + "fr2_desk_groundtruth.txt");
   const Trajectory est = ReadTumTrajectory(kTrajectories + "fr2_desk_ORB.txt");
   const std::vector<IndexPair> pairs = AssociateByTime(gt, est, 0.01);
@@ -449,6 +453,7 @@ struct TumCase {
 // Association, SE(3) and Sim(3) APE, and RPE in frames and metres on every TUM
 // pair, against the independent reference (no evo figures exist for these).
 TEST(TrajectoryMetrics, TumApeAndRpeMatchReference) {
+  PDLVO_NEEDS_SHARED_DATA("trajectories");
   const TumCase cases[] = {
       {"freiburg1_xyz-groundtruth.txt", "freiburg1_xyz-rgbdslam.txt"},
       {"freiburg1_xyz-groundtruth.txt", "freiburg1_xyz-rgbdslam_drift.txt"},

@@ -18,6 +18,7 @@
 #include "io/open_dataset.h"
 #include "lidar/lidar_scan_io.h"
 #include "testing/input_error.h"
+#include "testing/shared_data.h"
 #include "testing/temp_dir.h"
 
 namespace pdlvo {
@@ -148,6 +149,7 @@ TEST(FordCalibration, CameraMatrixIsTheLidarToCameraTransform) {
 }
 
 TEST(FordCalibration, PublishedMatricesFormARing) {
+  PDLVO_NEEDS_SHARED_DATA("calibration/ford_x_lb3_c1.csv");
   for (int n = 1; n <= 5; ++n) {
     const Eigen::Isometry3d ours =
         ReadFordCameraMatrix(PDLVO_SHARED_DIR "/data/calibration/ford_x_lb3_c" + std::to_string(n) + ".csv");

@@ -20,6 +20,7 @@
 #include "io/kitti_raw_reader.h"
 #include "io/open_dataset.h"
 #include "testing/input_error.h"
+#include "testing/shared_data.h"
 #include "testing/temp_dir.h"
 
 namespace pdlvo {
@@ -381,6 +382,7 @@ TEST(KittiRawReader, MissingFilesAreErrorsNamingThem) {
 }
 
 TEST(KittiRawReader, RealDriveProjectsAsTheDevkitFormula) {
+  PDLVO_NEEDS_SHARED_DATA("kitti_2011_09_26_sfnd");
   const std::unique_ptr<Dataset> dataset = OpenDataset(kRealDrive, DatasetFormat::kAuto, {});
   ASSERT_EQ(dataset->num_frames(), 78);
   const Rig& rig = dataset->rig();

@@ -23,6 +23,7 @@
 #include "synthetic/scenario.h"
 #include "synthetic/synthesizer.h"
 #include "testing/input_error.h"
+#include "testing/shared_data.h"
 #include "testing/temp_dir.h"
 
 namespace pdlvo {
@@ -164,6 +165,7 @@ TEST(NcltCalibration, IntrinsicsPosesAndTheUprightCamera) {
 // 0.53 m), which is printed, not asserted: NCLT's numbers are the ones its
 // velodyne_sync scans (body frame) are projected with by its own tools.
 TEST(NcltCalibration, RealExtrinsicsMatchTheShippedRig) {
+  PDLVO_NEEDS_SHARED_DATA("calibration/nclt_x_lb3_c1.csv");
   const Rig shipped = ReadRigYaml(PDLVO_DATA_DIR "/rigs/nclt_ladybug3_ds2.yaml");
   for (int k = 1; k <= 5; ++k) {
     const Eigen::Isometry3d T_lb3_c =

@@ -9,6 +9,7 @@
 
 #include "common/errors.h"
 #include "testing/random_pose.h"
+#include "testing/shared_data.h"
 #include "testing/temp_dir.h"
 
 namespace pdlvo {
@@ -115,6 +116,7 @@ TEST(TrajectoryIo, SkipsCommentsBlankLinesAndNormalisesQuaternions) {
 }
 
 TEST(TrajectoryIo, ReadsTheSharedFiles) {
+  PDLVO_NEEDS_SHARED_DATA("trajectories");
   const Trajectory kitti = ReadKittiTrajectory(kTrajectories + "KITTI_00_gt.txt");
   ASSERT_EQ(kitti.size(), 4541u);
   EXPECT_EQ(kitti.back().t, 4540.0);

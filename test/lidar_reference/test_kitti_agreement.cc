@@ -13,6 +13,7 @@
 #include "evaluation/trajectory_metrics.h"
 #include "io/trajectory_io.h"
 #include "testing/flat_json.h"
+#include "testing/shared_data.h"
 #include "testing/temp_dir.h"
 
 namespace pdlvo {
@@ -33,6 +34,7 @@ std::string ReadText(const std::string& path) {
 }
 
 TEST(KittiAgreement, VisualOdometryAgreesWithTheLidarReference) {
+  PDLVO_NEEDS_SHARED_DATA("kitti_2011_09_26_sfnd");
   testing::TempDir dir;
   ASSERT_EQ(RunCommand(std::string(PDLVO_BIN_DIR) + "/pdlvo_run --sequence=" + kDrive + " --format=kitti --out=" +
                 dir.File("vo") + " > /dev/null 2>&1"),

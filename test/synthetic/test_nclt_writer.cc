@@ -20,6 +20,7 @@
 
 #include "camera/rig.h"
 #include "common/errors.h"
+#include "testing/shared_data.h"
 #include "testing/temp_dir.h"
 
 namespace pdlvo::synthetic {
@@ -424,6 +425,7 @@ TEST(NcltWriter, BadInputRaisesInputError) {
 // the real dataset: the two calibrations differ by 1-3 degrees, the opposite
 // rotation (cv::ROTATE_90_CLOCKWISE for raw images) would be 180 degrees off.
 TEST(NcltWriter, ShippedRigMatchesNcltCalibration) {
+  PDLVO_NEEDS_SHARED_DATA("calibration/nclt_x_lb3_c1.csv");
   testing::TempDir tmp;
   const Rig rig = ReadRigYaml(PDLVO_DATA_DIR "/rigs/nclt_ladybug3_ds2.yaml");
   ASSERT_EQ(rig.num_cameras(), 5);

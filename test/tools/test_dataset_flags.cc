@@ -7,6 +7,7 @@
 #include <sstream>
 #include <string>
 
+#include "testing/shared_data.h"
 #include "testing/temp_dir.h"
 
 namespace pdlvo {
@@ -51,6 +52,7 @@ void ExpectOneErrorLine(const RunResult& result, const std::string& part) {
 }
 
 TEST(DatasetFlags, RealKittiDriveOpensByItsLayout) {
+  PDLVO_NEEDS_SHARED_DATA("kitti_2011_09_26_sfnd");
   TempDir dir;
   const RunResult run = RunAssociate(dir, "--sequence=" + kKitti + " --frame=5 --kitti_cameras=2");
   EXPECT_EQ(run.exit_code, 0) << run.err;
@@ -62,6 +64,7 @@ TEST(DatasetFlags, RealKittiDriveOpensByItsLayout) {
 }
 
 TEST(DatasetFlags, BadFormatsFoldersAndCamerasAreOneErrorLine) {
+  PDLVO_NEEDS_SHARED_DATA("kitti_2011_09_26_sfnd");
   TempDir dir;
   ExpectOneErrorLine(RunAssociate(dir, "--sequence=" + kKitti + " --format=kitty"),
                      "unknown dataset format 'kitty' (expected auto|pdlvo|kitti|nclt|ford)");

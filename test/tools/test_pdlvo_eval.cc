@@ -16,6 +16,7 @@
 #include "evaluation/trajectory_metrics.h"
 #include "io/trajectory_io.h"
 #include "testing/flat_json.h"
+#include "testing/shared_data.h"
 #include "testing/temp_dir.h"
 
 namespace pdlvo {
@@ -63,6 +64,7 @@ void ExpectOneErrorLine(const RunResult& result, const std::string& part) {
 // ACCEPTANCE through the tool: the evo figures of data/trajectories/README.md
 // (evo v1.36.5, `evo_ape kitti KITTI_00_gt.txt KITTI_00_ORB.txt -a`).
 TEST(PdlvoEval, KittiApeJsonMatchesEvo) {
+  PDLVO_NEEDS_SHARED_DATA("trajectories");
   TempDir dir;
   const RunResult run = RunEval(dir, "--gt=" + kTrajectories + "KITTI_00_gt.txt --est=" +
                                          kTrajectories + "KITTI_00_ORB.txt --format=kitti " +
@@ -96,6 +98,7 @@ TEST(PdlvoEval, KittiApeJsonMatchesEvo) {
 // TUM RPE through the tool equals the library's numbers (the library is
 // checked against evo's algorithm in test_trajectory_metrics).
 TEST(PdlvoEval, TumRpeJsonMatchesLibrary) {
+  PDLVO_NEEDS_SHARED_DATA("trajectories");
   const std::string gt = kTrajectories + "freiburg1_xyz-groundtruth.txt";
   const std::string est = kTrajectories + "freiburg1_xyz-rgbdslam.txt";
   TempDir dir;
@@ -117,6 +120,7 @@ TEST(PdlvoEval, TumRpeJsonMatchesLibrary) {
 }
 
 TEST(PdlvoEval, MissingFileIsOneErrorLine) {
+  PDLVO_NEEDS_SHARED_DATA("trajectories");
   TempDir dir;
   const std::string missing = dir.File("nothing.txt");
   const RunResult run = RunEval(dir, "--gt=" + missing + " --est=" + kTrajectories +
@@ -125,6 +129,7 @@ TEST(PdlvoEval, MissingFileIsOneErrorLine) {
 }
 
 TEST(PdlvoEval, BadFlagValuesAreOneErrorLine) {
+  PDLVO_NEEDS_SHARED_DATA("trajectories");
   TempDir dir;
   const std::string files = "--gt=" + kTrajectories + "KITTI_00_gt.txt --est=" + kTrajectories +
                             "KITTI_00_ORB.txt --format=kitti ";
