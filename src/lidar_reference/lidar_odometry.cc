@@ -1,9 +1,9 @@
 #include "lidar_reference/lidar_odometry.h"
 
 #include <pcl/common/transforms.h>
+#include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
-#include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/registration/gicp.h>
 #include <pcl/registration/ndt.h>
 
@@ -160,8 +160,9 @@ struct LidarOdometry::State {
   Eigen::Isometry3d T_w_last_keyframe = Eigen::Isometry3d::Identity();
   std::vector<Eigen::Isometry3d> poses;    // T_w_b of every scan so far
   std::vector<double> times;               // their timestamps
-  // The scan (body frame, cropped, not voxel-filtered) that confirms static
-  // returns, as a search tree (which holds the cloud), and its pose.
+  // The last keyframe's scan (body frame, cropped, not voxel-filtered), which
+  // tells moving returns from static ones, as a search tree (which holds the
+  // cloud), and its pose.
   Eigen::Isometry3d reference_pose = Eigen::Isometry3d::Identity();
   pcl::KdTreeFLANN<Point> reference_tree;
 
