@@ -12,7 +12,8 @@ namespace pdlvo {
 
 std::unique_ptr<MarginalizationPrior> MarginalizationPrior::FromInformation(
     const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const std::vector<int>& keyframe_ids,
-    const std::vector<Pose>& linearization_points, double relative_eigenvalue_threshold) {
+    const std::vector<Pose>& linearization_points, double relative_eigenvalue_threshold,
+    bool first_estimate_jacobian) {
   const int n = static_cast<int>(keyframe_ids.size());
   if (n == 0 || static_cast<int>(linearization_points.size()) != n || H.rows() != 6 * n || H.cols() != 6 * n ||
       g.size() != 6 * n)
@@ -39,12 +40,17 @@ std::unique_ptr<MarginalizationPrior> MarginalizationPrior::FromInformation(
     r0[k] = v.dot(g) / sqrt_s;
   }
   return std::unique_ptr<MarginalizationPrior>(
-      new MarginalizationPrior(std::move(J0), std::move(r0), keyframe_ids, linearization_points));
+      new MarginalizationPrior(std::move(J0), std::move(r0), keyframe_ids, linearization_points,
+                               first_estimate_jacobian));
 }
 
 MarginalizationPrior::MarginalizationPrior(Eigen::MatrixXd J0, Eigen::VectorXd r0, std::vector<int> keyframe_ids,
-                                           std::vector<Pose> x0)
-    : J0_(std::move(J0)), r0_(std::move(r0)), keyframe_ids_(std::move(keyframe_ids)), x0_(std::move(x0)) {
+                                           std::vector<Pose> x0, bool first_estimate_jacobian)
+    : J0_(std::move(J0)),
+      r0_(std::move(r0)),
+      keyframe_ids_(std::move(keyframe_ids)),
+      x0_(std::move(x0)),
+      first_estimate_jacobian_(first_estimate_jacobian) {
   set_num_residuals(static_cast<int>(r0_.size()));
   for (std::size_t i = 0; i < keyframe_ids_.size(); ++i) mutable_parameter_block_sizes()->push_back(7);
 }
@@ -64,12 +70,17 @@ bool MarginalizationPrior::Evaluate(double const* const* parameters, double* res
   if (jacobians == nullptr) return true;
   for (int i = 0; i < n; ++i) {
     if (jacobians[i] == nullptr) continue;
-    // d (x (-) x0) / d delta for x * Exp(delta) is J_r^-1(x (-) x0); lift with
-    // MinusJacobian(x) like every analytic Jacobian here (for the flipped
-    // quaternion the sign change of dq cancels that of MinusJacobian).
-    const Vector6d dxi = dx.segment<6>(6 * i);
+    // d (x (-) x0) / d delta for x * Exp(delta) is J_r^-1(x (-) x0) (J0 alone
+    // with first-estimate Jacobians); lift with MinusJacobian(x) like every
+    // analytic Jacobian here (for the flipped quaternion the sign change of dq
+    // cancels that of MinusJacobian).
     Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 7, Eigen::RowMajor>> J(jacobians[i], m, 7);
-    J = J0_.middleCols<6>(6 * i) * SE3RightJacobianInverse(dxi) * PoseManifold::MinusJacobianAt(parameters[i]);
+    if (first_estimate_jacobian_) {
+      J = J0_.middleCols<6>(6 * i) * PoseManifold::MinusJacobianAt(parameters[i]);
+    } else {
+      const Vector6d dxi = dx.segment<6>(6 * i);
+      J = J0_.middleCols<6>(6 * i) * SE3RightJacobianInverse(dxi) * PoseManifold::MinusJacobianAt(parameters[i]);
+    }
   }
   return true;
 }

@@ -29,10 +29,15 @@ class MarginalizationPrior final : public ceres::CostFunction {
   // H: 6n x 6n symmetric positive semi-definite, g: 6n, one (id, x0) per block
   // in the order of H's blocks. Raises InputError on inconsistent sizes or
   // non-finite input; returns a prior with zero residuals if nothing is kept.
+  // With first_estimate_jacobian, the Jacobian is J0 wherever x is (the
+  // residual stays r0 + J0 (x (-) x0)): its null space is then x0's gauge,
+  // the one of photometric residuals with first-estimate Jacobians
+  // (factors/photometric_factor.h, BAResidual).
   static std::unique_ptr<MarginalizationPrior> FromInformation(const Eigen::MatrixXd& H, const Eigen::VectorXd& g,
                                                                const std::vector<int>& keyframe_ids,
                                                                const std::vector<Pose>& linearization_points,
-                                                               double relative_eigenvalue_threshold = 1e-8);
+                                                               double relative_eigenvalue_threshold = 1e-8,
+                                                               bool first_estimate_jacobian = false);
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
 
@@ -43,12 +48,14 @@ class MarginalizationPrior final : public ceres::CostFunction {
   int rank() const { return static_cast<int>(r0_.size()); }
 
  private:
-  MarginalizationPrior(Eigen::MatrixXd J0, Eigen::VectorXd r0, std::vector<int> keyframe_ids, std::vector<Pose> x0);
+  MarginalizationPrior(Eigen::MatrixXd J0, Eigen::VectorXd r0, std::vector<int> keyframe_ids, std::vector<Pose> x0,
+                       bool first_estimate_jacobian);
 
   Eigen::MatrixXd J0_;
   Eigen::VectorXd r0_;
   std::vector<int> keyframe_ids_;
   std::vector<Pose> x0_;
+  bool first_estimate_jacobian_;
 };
 
 }  // namespace pdlvo

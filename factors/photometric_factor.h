@@ -81,30 +81,51 @@ struct TrackingResidual {
 };
 
 // The analytic BA residual: x[0] = T_w_bk (host), x[1] = T_w_bf (target).
+//
+// First-estimate Jacobians (docs/design.md 4.4): a pose given a first
+// estimate (pose storage, e.g. where the marginalisation prior was
+// linearised) enters the geometric factor D at that estimate, while the
+// residuals and the image gradients G stay at the current one (DSO's split).
+// The residual then changes along D's null space at the first estimates, the
+// same gauge the prior keeps, however far the current estimate has moved.
 template <int N>
 struct BAResidual {
   static constexpr int kNumResiduals = N;
   static constexpr int kNumPoses = 2;
   using Linearization = PhotometricLinearization<N, 2>;
 
-  explicit BAResidual(const PhotometricObservation<N>& observation)
-      : obs(observation), p_bk(observation.HostPointInBody()) {
+  // first_estimates: host, target; null = the current estimate.
+  explicit BAResidual(const PhotometricObservation<N>& observation,
+                      std::array<const double*, 2> first_estimates = {nullptr, nullptr})
+      : obs(observation), p_bk(observation.HostPointInBody()), first_estimates(first_estimates) {
     obs.CheckTarget();
   }
 
   void Evaluate(const PoseEvaluation* x, double* residuals, Linearization* lin) const {
     const PoseEvaluation& k = x[0];
     const PoseEvaluation& f = x[1];
-    const Eigen::Vector3d p_w = k.R * p_bk + k.t;
-    const Eigen::Vector3d p_bf = f.R.transpose() * (p_w - f.t);
+    const Eigen::Vector3d p_bf = f.R.transpose() * (k.R * p_bk + k.t - f.t);
     if (lin == nullptr) {
       obs.ResidualsAndJacobian(p_bf, residuals, nullptr, nullptr);
       return;
     }
     Eigen::Matrix<double, 2, 3> B;
-    obs.ResidualsAndJacobian(p_bf, residuals, &lin->G, &B);  // G, B zero outside
-    auto host = lin->D.template leftCols<6>();
-    auto target = lin->D.template rightCols<6>();
+    const bool inside = obs.ResidualsAndJacobian(p_bf, residuals, &lin->G, &B);  // G, B zero outside
+    if (inside && (first_estimates[0] != nullptr || first_estimates[1] != nullptr)) {
+      const PoseEvaluation k0 = first_estimates[0] != nullptr ? PoseEvaluation(first_estimates[0]) : k;
+      const PoseEvaluation f0 = first_estimates[1] != nullptr ? PoseEvaluation(first_estimates[1]) : f;
+      const Eigen::Vector3d p_bf0 = f0.R.transpose() * (k0.R * p_bk + k0.t - f0.t);
+      Geometry(obs.ProjectionJacobian(p_bf0), k0, f0, p_bf0, &lin->D);
+      return;
+    }
+    Geometry(B, k, f, p_bf, &lin->D);
+  }
+
+  // D for the projection Jacobian B at the poses k, f, where the point is p_bf.
+  void Geometry(const Eigen::Matrix<double, 2, 3>& B, const PoseEvaluation& k, const PoseEvaluation& f,
+                const Eigen::Vector3d& p_bf, Eigen::Matrix<double, 2, 12>* D) const {
+    auto host = D->template leftCols<6>();
+    auto target = D->template rightCols<6>();
     host.template leftCols<3>() = B * (f.R.transpose() * k.R);
     host.template rightCols<3>() = -host.template leftCols<3>() * Hat(p_bk);
     target.template leftCols<3>() = -B;
@@ -113,6 +134,7 @@ struct BAResidual {
 
   PhotometricObservation<N> obs;
   Eigen::Vector3d p_bk;
+  std::array<const double*, 2> first_estimates;  // not owned; must outlive the evaluations
 };
 
 // One Ceres block per observation: G * D per pose, lifted to the 7 ambient
@@ -124,6 +146,7 @@ class PhotometricFactor final : public ceres::SizedCostFunction<Residual::kNumRe
   static constexpr int kPoses = Residual::kNumPoses;
 
   explicit PhotometricFactor(const PhotometricObservation<kN>& observation) : residual_(observation) {}
+  explicit PhotometricFactor(Residual residual) : residual_(std::move(residual)) {}
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
     std::array<PoseEvaluation, kPoses> x = MakePoses(parameters, std::make_index_sequence<kPoses>());

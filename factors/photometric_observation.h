@@ -214,8 +214,14 @@ struct PhotometricObservation {
         (*G)(m, 1) = dv[m];
       }
     }
-    if (B != nullptr) *B = target_camera.ProjectJacobian(p_cl) * R_cl_b;
+    if (B != nullptr) *B = ProjectionJacobian(p_bf);
     return true;
+  }
+
+  // B = d u' / d p_bf of the target projection at p_bf (no image involved).
+  Eigen::Matrix<double, 2, 3> ProjectionJacobian(const Eigen::Vector3d& p_bf) const {
+    const Eigen::Matrix3d& R_cl_b = T_targetcam_body.linear();
+    return target_camera.ProjectJacobian(R_cl_b * p_bf + T_targetcam_body.translation()) * R_cl_b;
   }
 };
 

@@ -274,10 +274,18 @@ void FinishSelection(const BlockSelectionOptions& options, bool estimate, std::v
 // is the reference: the block is then over its target pose alone, which is
 // T_target_host (tracking); otherwise over (T_w_host, T_w_target) (BA).
 // The cost functions go to `owned`: the problem must not take ownership.
+// `first_estimates`, empty or one per pose index: the pose (storage) at which
+// BA blocks take their geometric Jacobians (BAResidual), null for the current
+// estimate; not with automatic derivatives.
 template <int N>
 void AddBlocks(const std::vector<PhotometricBlock<N>>& blocks, BlockForm form, ceres::LossFunction* loss,
                const std::vector<double*>& poses, ceres::Problem* problem,
-               std::vector<std::unique_ptr<ceres::CostFunction>>* owned) {
+               std::vector<std::unique_ptr<ceres::CostFunction>>* owned,
+               const std::vector<const double*>& first_estimates = {}) {
+  const auto first_estimates_of = [&](int host, int target) -> std::array<const double*, 2> {
+    if (first_estimates.empty()) return {nullptr, nullptr};
+    return {first_estimates.at(host), first_estimates.at(target)};
+  };
   if (form == BlockForm::kSquareRootBatch) {
     // A batch shares its pose blocks: one per (host, target) pose pair.
     std::map<std::pair<int, int>, std::vector<const PhotometricObservation<N>*>> by_poses;
@@ -294,7 +302,8 @@ void AddBlocks(const std::vector<PhotometricBlock<N>>& blocks, BlockForm form, c
       } else {
         std::vector<BAResidual<N>> residuals;
         residuals.reserve(members.size());
-        for (const PhotometricObservation<N>* obs : members) residuals.emplace_back(*obs);
+        for (const PhotometricObservation<N>* obs : members)
+          residuals.emplace_back(*obs, first_estimates_of(key.first, key.second));
         owned->push_back(std::make_unique<SquareRootBatch<BAResidual<N>>>(std::move(residuals), loss));
         problem->AddResidualBlock(owned->back().get(), nullptr, host, target);
       }
@@ -309,8 +318,13 @@ void AddBlocks(const std::vector<PhotometricBlock<N>>& blocks, BlockForm form, c
     if (host == nullptr) {
       owned->push_back(MakeTrackingFactor<N>(b.obs, differentiation));
       problem->AddResidualBlock(owned->back().get(), loss, target);
-    } else {
+    } else if (first_estimates.empty()) {
       owned->push_back(MakeBAFactor<N>(b.obs, differentiation));
+      problem->AddResidualBlock(owned->back().get(), loss, host, target);
+    } else {
+      CHECK(differentiation == Differentiation::kAnalytic) << "first-estimate Jacobians need analytic derivatives";
+      owned->push_back(std::make_unique<PhotometricBAFactor<N>>(
+          BAResidual<N>(b.obs, first_estimates_of(b.host_pose, b.target_pose))));
       problem->AddResidualBlock(owned->back().get(), loss, host, target);
     }
   }

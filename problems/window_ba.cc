@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "common/errors.h"
 #include "factors/loss_factory.h"
 #include "factors/photometric_factor.h"
 #include "factors/square_root_batch.h"
@@ -32,6 +33,18 @@ WindowBA::WindowBA(const Rig& rig, const WindowBAOptions& options)
   selection_.outlier_rms = options.outlier_rms;
   selection_.saturation = options.saturation;
   selection_.brightness = ParseBrightnessMode(options.brightness);
+  if (options.first_estimate_jacobians && !options.analytic)
+    throw InputError("first-estimate Jacobians need analytic derivatives (ba.analytic: true)");
+}
+
+std::vector<const double*> WindowBA::FirstEstimates() const {
+  if (!options_.first_estimate_jacobians) return {};
+  std::vector<const double*> first(keyframes_.size(), nullptr);
+  if (prior_ == nullptr) return first;
+  for (std::size_t i = 0; i < prior_->keyframe_ids().size(); ++i)
+    for (std::size_t k = 0; k < keyframes_.size(); ++k)
+      if (keyframes_[k].id == prior_->keyframe_ids()[i]) first[k] = prior_->linearization_points()[i].data();
+  return first;
 }
 
 void WindowBA::AddKeyframe(WindowKeyframe keyframe) {
@@ -138,7 +151,7 @@ WindowBAStats WindowBA::Optimize() {
       }
       problem.SetParameterBlockConstant(keyframes_.front().T_w_b.data());  // the gauge
       std::vector<std::unique_ptr<ceres::CostFunction>> factors;
-      AddBlocks(blocks, form_, loss.get(), poses, &problem, &factors);
+      AddBlocks(blocks, form_, loss.get(), poses, &problem, &factors, FirstEstimates());
       if (prior_ != nullptr && prior_->rank() > 0) {
         std::vector<double*> blocks_of_prior;
         for (int id : prior_->keyframe_ids()) {
@@ -184,13 +197,17 @@ void WindowBA::Linearize(int touching, Eigen::MatrixXd* H, Eigen::VectorXd* g) c
   const std::vector<std::vector<CameraView>> views = ViewsAt(0);  // the blocks point into them
   const std::vector<PhotometricBlock<kN>> blocks = Select(views, 0, touching, false, &brightness);
   const std::unique_ptr<ceres::LossFunction> loss = MakeLoss(options_.loss, options_.loss_scale, kN);
+  const std::vector<const double*> first_estimates = FirstEstimates();
   for (const PhotometricBlock<kN>& b : blocks) {
-    const auto factor = MakeBAFactor<kN>(b.obs);
+    const PhotometricBAFactor<kN> factor(
+        first_estimates.empty()
+            ? BAResidual<kN>(b.obs)
+            : BAResidual<kN>(b.obs, {first_estimates[b.host_pose], first_estimates[b.target_pose]}));
     const double* params[2] = {keyframes_[b.host_pose].T_w_b.data(), keyframes_[b.target_pose].T_w_b.data()};
     Eigen::Matrix<double, kN, 1> r;
     Eigen::Matrix<double, kN, 7, Eigen::RowMajor> Ja[2];
     double* jac[2] = {Ja[0].data(), Ja[1].data()};
-    factor->Evaluate(params, r.data(), jac);
+    factor.Evaluate(params, r.data(), jac);
     // Robust weight of the block (iteratively reweighted least squares).
     double rho[3];
     loss->Evaluate(r.squaredNorm(), rho);
@@ -307,14 +324,30 @@ double WindowBA::Marginalize(int id) {
     if (eigen.eigenvalues()[i] > options_.relative_eigenvalue_threshold * largest) inv[i] = 1.0 / eigen.eigenvalues()[i];
   const Eigen::Matrix<double, 6, 6> Hmm_inv = eigen.eigenvectors() * inv.asDiagonal() * eigen.eigenvectors().transpose();
   const Eigen::MatrixXd H_star = Hrr - Hrm * Hmm_inv * Hrm.transpose();
-  const Eigen::VectorXd g_star = gr - Hrm * Hmm_inv * gm;
+  Eigen::VectorXd g_star = gr - Hrm * Hmm_inv * gm;
   std::vector<int> ids;
   std::vector<MarginalizationPrior::Pose> x0;
-  for (int k : kept) {
+  const std::vector<const double*> first_estimates = FirstEstimates();
+  Eigen::VectorXd d = Eigen::VectorXd::Zero(r);  // current estimate (-) x0, per kept keyframe
+  for (int a = 0; a < static_cast<int>(kept.size()); ++a) {
+    const int k = kept[a];
     ids.push_back(keyframes_[k].id);
-    x0.push_back(keyframes_[k].T_w_b);
+    // A keyframe the old prior tied keeps its first estimate; the others
+    // start theirs here.
+    if (first_estimates.empty() || first_estimates[k] == nullptr) {
+      x0.push_back(keyframes_[k].T_w_b);
+      continue;
+    }
+    x0.push_back(Eigen::Map<const MarginalizationPrior::Pose>(first_estimates[k]));
+    MarginalizationPrior::Pose x = keyframes_[k].T_w_b;
+    if (x.tail<4>().dot(x0.back().tail<4>()) < 0.0) x.tail<4>() *= -1.0;
+    PoseManifold().Minus(x.data(), x0.back().data(), d.data() + 6 * a);
   }
-  prior_ = MarginalizationPrior::FromInformation(H_star, g_star, ids, x0, options_.relative_eigenvalue_threshold);
+  // H and g are the model at the current estimate; expanded at x0 instead
+  // (with the constant Jacobian J0), the gradient there is g - H d.
+  g_star -= H_star * d;
+  prior_ = MarginalizationPrior::FromInformation(H_star, g_star, ids, x0, options_.relative_eigenvalue_threshold,
+                                                 options_.first_estimate_jacobians);
   keyframes_.erase(keyframes_.begin() + m);
   for (auto it = brightness_.begin(); it != brightness_.end();) {
     const auto& [host, target, camera] = it->first;

@@ -61,6 +61,12 @@ struct WindowBAOptions {
   // "estimated": (a, b) per (host, target, camera) from the blocks, starting
   // from the previous estimate; "fixed": (1, 0), the ablation.
   std::string brightness = "estimated";
+  // First-estimate Jacobians: the keyframes the marginalisation prior ties
+  // take the geometric part of their photometric Jacobians at the prior's
+  // linearisation point x0, and the prior's Jacobian stays J0 (BAResidual,
+  // MarginalizationPrior), so that residuals and prior keep one gauge however
+  // far the BA moves them. Analytic derivatives only.
+  bool first_estimate_jacobians = false;
   // Threads Ceres evaluates the window's residual blocks on. 1 repeats bit for
   // bit; more sum the cost in an order that depends on timing, so runs may
   // part in the last digits and then further.
@@ -119,6 +125,11 @@ class WindowBA {
 
   // Brightness per (host id, target id, camera).
   using BrightnessMap = std::map<std::tuple<int, int, int>, Brightness>;
+
+  // Per window index, the pose its BA Jacobians are taken at (the prior's x0
+  // of the keyframes it ties) or null (the current estimate); empty without
+  // first-estimate Jacobians. Points into the prior.
+  std::vector<const double*> FirstEstimates() const;
 
   // Every window keyframe's views at `level` ([window index][camera]).
   std::vector<std::vector<CameraView>> ViewsAt(int level) const;

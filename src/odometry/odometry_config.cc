@@ -80,6 +80,9 @@ void ReadBA(StrictYamlMap& map, WindowBAOptions* o) {
   o->brightness = ReadBrightnessMode(map, o->brightness);
   o->analytic = map.GetBool("analytic", o->analytic);
   o->square_root_batch = map.GetBool("square_root_batch", o->square_root_batch);
+  o->first_estimate_jacobians = map.GetBool("first_estimate_jacobians", o->first_estimate_jacobians);
+  if (o->first_estimate_jacobians && !o->analytic)
+    map.Fail("first_estimate_jacobians", "needs analytic: true (automatic derivatives take the current estimate)");
   o->num_threads = map.GetIntInRange("num_threads", o->num_threads, 1, 64);
 }
 
@@ -179,6 +182,7 @@ void WriteBA(const WindowBAOptions& o, YAML::Emitter& out) {
   PutString(out, "brightness", o.brightness);
   PutBool(out, "analytic", o.analytic);
   PutBool(out, "square_root_batch", o.square_root_batch);
+  PutBool(out, "first_estimate_jacobians", o.first_estimate_jacobians);
   Put(out, "num_threads", o.num_threads);
   out << YAML::EndMap;
 }

@@ -144,6 +144,64 @@ TEST(PhotometricFactor, BAAnalyticMatchesAutodiffCrossCamera1) { CompareBA<1>(1,
 // of a piecewise-bilinear image and so cross its kinks; on a bilinear image
 // the interpolant is smooth everywhere (up to float rounding of the pixels,
 // hence the 1e-4 tolerance).
+// First-estimate Jacobians (BAResidual with first estimates): at the first
+// estimates they are the plain Jacobians; moved from them, the residuals are
+// the current ones, and the Jacobians are blind to moving host and target as
+// one from the first estimates (the gauge a prior linearised there keeps),
+// where the plain ones are not.
+TEST(PhotometricFactor, FirstEstimateJacobiansKeepTheGaugeOfTheFirstEstimates) {
+  constexpr int N = 8;
+  const TestScene scene;
+  std::mt19937 rng(77);
+  int compared = 0;
+  double plain_gauge = 0.0;
+  for (int trial = 0; trial < 100; ++trial) {
+    const Eigen::Isometry3d T_w_bk = testing::RandomPose(rng, 5.0);
+    const Eigen::Isometry3d T_bf_bk = RandomMotion(rng);
+    const Eigen::Isometry3d T_w_bf = T_w_bk * T_bf_bk.inverse();
+    const auto obs = RandomObservation<N>(rng, scene, 0, 1, T_bf_bk, DsoPattern8());
+    const auto xk0 = PoseToVector(T_w_bk), xf0 = PoseToVector(T_w_bf);
+    const PhotometricBAFactor<N> plain(obs);
+    const PhotometricBAFactor<N> first(BAResidual<N>(obs, {xk0.data(), xf0.data()}));
+    const auto evaluate = [](const ceres::CostFunction& f, const double* xk, const double* xf,
+                             Eigen::Matrix<double, N, 1>* r, Eigen::Matrix<double, N, 6>* Jk,
+                             Eigen::Matrix<double, N, 6>* Jf) {
+      const double* params[2] = {xk, xf};
+      Eigen::Matrix<double, N, 7, Eigen::RowMajor> Ak, Af;
+      double* jac[2] = {Ak.data(), Af.data()};
+      EXPECT_TRUE(f.Evaluate(params, r->data(), jac));
+      *Jk = Tangent<N>(Ak, xk);
+      *Jf = Tangent<N>(Af, xf);
+    };
+    Eigen::Matrix<double, N, 1> r_plain, r_first;
+    Eigen::Matrix<double, N, 6> Jk_plain, Jf_plain, Jk_first, Jf_first;
+    evaluate(plain, xk0.data(), xf0.data(), &r_plain, &Jk_plain, &Jf_plain);
+    evaluate(first, xk0.data(), xf0.data(), &r_first, &Jk_first, &Jf_first);
+    if (r_plain[0] == obs.OutsideResidual(0)) continue;
+    EXPECT_EQ(r_first, r_plain);
+    EXPECT_LT((Jk_first - Jk_plain).norm() + (Jf_first - Jf_plain).norm(), 1e-12 * Jk_plain.norm());
+    // Both poses moved their own way (centimetres, tenths of a degree).
+    const auto move = [&rng](const Eigen::Matrix<double, 7, 1>& x) {
+      return PoseToVector(PoseFromArray(x.data()) *
+                          SE3Exp((Vector6d() << testing::RandomVector3(rng, 0.02), testing::RandomVector3(rng, 0.004))
+                                     .finished()));
+    };
+    const auto xk = move(xk0), xf = move(xf0);
+    evaluate(plain, xk.data(), xf.data(), &r_plain, &Jk_plain, &Jf_plain);
+    evaluate(first, xk.data(), xf.data(), &r_first, &Jk_first, &Jf_first);
+    if (r_plain[0] == obs.OutsideResidual(0)) continue;
+    EXPECT_EQ(r_first, r_plain);
+    // The world moved by Exp(xi) from the first estimates: delta_k = Ad(T_k0^-1) xi.
+    const Eigen::Matrix<double, 6, 6> Ak = SE3Adjoint(T_w_bk.inverse()), Af = SE3Adjoint(T_w_bf.inverse());
+    const double scale = (Jk_plain * Ak).norm() + (Jf_plain * Af).norm();
+    EXPECT_LT((Jk_first * Ak + Jf_first * Af).norm(), 1e-9 * scale) << "trial " << trial;
+    plain_gauge = std::max(plain_gauge, (Jk_plain * Ak + Jf_plain * Af).norm() / scale);
+    ++compared;
+  }
+  EXPECT_GT(compared, 70);
+  EXPECT_GT(plain_gauge, 1e-4);  // the plain Jacobians see x0's gauge once the poses moved
+}
+
 ceres::NumericDiffOptions SmallStepOptions() {
   ceres::NumericDiffOptions options;
   options.ridders_relative_initial_step_size = 1e-4;

@@ -170,6 +170,7 @@ TEST(OdometryConfig, ErrorsNameTheFileAndTheKey) {
       {"keyframe:\n  max_gap: 0\n", "'max_gap'"},
       {"keyframe:\n  min_visible_fraction: 2\n", "'min_visible_fraction'"},
       {"keyframe_translation_m: 1\n", "'keyframe_translation_m'"},  // the metric rule is gone
+      {"ba:\n  analytic: false\n  first_estimate_jacobians: true\n", "'first_estimate_jacobians'"},
   };
   for (const auto& c : cases) {
     const std::string error = ReadError(dir, c.yaml);

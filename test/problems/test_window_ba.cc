@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <random>
 
+#include "common/errors.h"
 #include "io/sequence.h"
 #include "odometry/frontend/lidar_projection.h"
 #include "odometry/frontend/point_selector.h"
@@ -309,6 +311,62 @@ TEST(WindowBA, ThePriorStaysBlindToTheGaugeAsTheKeyframesMove) {
   EXPECT_GT(curvature[1], 10.0 * curvature[0]);
   EXPECT_GT(curvature[2], 10.0 * curvature[1]);
   EXPECT_LT(curvature[1], 0.01 * weakest);
+}
+
+// The curvature of the window's whole system (Linearize: residuals and
+// prior) along moving every keyframe as one from x0 (the prior's
+// linearisation points, delta_k = Ad(T_k0^-1) xi), relative to its largest,
+// after the keyframes moved apart from x0 by about `move` metres.
+double GaugeCurvatureOfTheSystemAtX0(const WindowBAOptions& options, double move) {
+  WindowBA ba = TheWindow().Make(0.3, 0.03, 5, options);
+  ba.Optimize();
+  ba.Marginalize(ba.keyframes()[2].id);
+  const std::vector<WindowKeyframe> at_x0 = ba.keyframes();
+  EXPECT_EQ(ba.prior()->keyframe_ids().size(), at_x0.size());  // the prior ties every keyframe left
+  std::mt19937 rng(11);
+  for (const WindowKeyframe& k : at_x0) {
+    Vector6d xi;
+    xi << move * testing::RandomVector3(rng, 1.0), 0.1 * move * testing::RandomVector3(rng, 1.0);
+    ba.keyframe(k.id)->T_w_b = PoseToVector(PoseFromArray(k.T_w_b.data()) * SE3Exp(xi));
+  }
+  Eigen::MatrixXd H;
+  Eigen::VectorXd g;
+  ba.Linearize(&H, &g);
+  const int n = static_cast<int>(at_x0.size());
+  Eigen::MatrixXd gauge(6 * n, 6);
+  for (int k = 0; k < n; ++k)
+    gauge.middleRows<6>(6 * k) = SE3Adjoint(PoseFromArray(at_x0[k].T_w_b.data()).inverse());
+  const double largest = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(H).eigenvalues().maxCoeff();
+  double curvature = 0.0;
+  for (int i = 0; i < 6; ++i) {
+    const Eigen::VectorXd v = gauge.col(i).normalized();
+    curvature = std::max(curvature, v.dot(H * v) / largest);
+  }
+  return curvature;
+}
+
+// First-estimate Jacobians give the residuals of the keyframes the prior ties
+// the prior's gauge: moved apart from x0, the system stays blind to moving the
+// window as one from x0. Without them the residuals' gauge follows the
+// estimate and the prior's stays at x0, and between them the system holds
+// information on a direction nothing observes.
+TEST(WindowBA, FirstEstimateJacobiansKeepOneGaugeForResidualsAndPrior) {
+  WindowBAOptions first_estimates;
+  first_estimates.first_estimate_jacobians = true;
+  const double with = GaugeCurvatureOfTheSystemAtX0(first_estimates, 0.01);
+  const double without = GaugeCurvatureOfTheSystemAtX0(WindowBAOptions(), 0.01);
+  std::printf("keyframes 1 cm from x0: curvature of the system along x0's gauge %.3g of its largest with "
+              "first-estimate Jacobians, %.3g without\n",
+              with, without);
+  EXPECT_LT(with, 1e-9);
+  EXPECT_GT(without, 1000.0 * with);
+}
+
+TEST(WindowBA, FirstEstimateJacobiansNeedAnalyticDerivatives) {
+  WindowBAOptions options;
+  options.first_estimate_jacobians = true;
+  options.analytic = false;
+  EXPECT_THROW(WindowBA(TheWindow().reader->rig(), options), InputError);
 }
 
 }  // namespace
