@@ -181,6 +181,7 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
       int inliers = 0;
       const Eigen::Isometry3d T_new = PoseFromArray(x.data());
       Eigen::VectorXd pair_sum = Eigen::VectorXd::Zero(n * n), pair_sq = pair_sum, pair_count = pair_sum;
+      Eigen::VectorXd pair_residual_sq = pair_sum, pair_inliers = pair_sum;
       for (const PhotometricBlock<N>& b : blocks) {
         double r[N];
         b.obs.Residuals(Eigen::Vector3d(T_new * hosts[b.point][level]->p_body), r);
@@ -193,7 +194,10 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
         }
         pair_count[b.pair] += N;
         sq += block_sq;
-        inliers += block_sq <= N * 4.0 * options_.loss_scale * options_.loss_scale;
+        const bool inlier = block_sq <= N * 4.0 * options_.loss_scale * options_.loss_scale;
+        inliers += inlier;
+        pair_residual_sq[b.pair] += block_sq;
+        pair_inliers[b.pair] += inlier;
       }
       double spread = 0.0;  // sum over pairs of (target - pair mean)^2
       for (int p = 0; p < n * n; ++p)
@@ -202,7 +206,15 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
       stats.rmse = std::sqrt(sq / (N * blocks.size()));
       result.inlier_fraction = static_cast<double>(inliers) / blocks.size();
       result.pair_residuals = Eigen::MatrixXi::Zero(n, n);
-      for (const PhotometricBlock<N>& b : blocks) ++result.pair_residuals(b.pair / n, b.pair % n);
+      result.pair_rmse = Eigen::MatrixXd::Zero(n, n);
+      result.pair_inlier_fraction = Eigen::MatrixXd::Zero(n, n);
+      for (int p = 0; p < n * n; ++p) {
+        const int count = static_cast<int>(pair_count[p]) / N;
+        result.pair_residuals(p / n, p % n) = count;
+        if (count == 0) continue;
+        result.pair_rmse(p / n, p % n) = std::sqrt(pair_residual_sq[p] / pair_count[p]);
+        result.pair_inlier_fraction(p / n, p % n) = pair_inliers[p] / count;
+      }
     }
     stats.time_ms = ElapsedMs(level_start);
     result.iterations += stats.iterations;

@@ -120,6 +120,8 @@ struct TrackingResult {
   int guess = 0;        // which initial guess won
   std::vector<TrackingLevelStats> levels;  // coarse to fine
   Eigen::MatrixXi pair_residuals;          // [keyframe camera][current camera], finest level
+  Eigen::MatrixXd pair_rmse;               // the same pairs: RMSE per pattern pixel (0 without blocks)
+  Eigen::MatrixXd pair_inlier_fraction;    // the same pairs: the inlier fraction (0 without blocks)
   std::vector<std::vector<Brightness>> brightness;  // [keyframe camera][current camera]
 };
 

@@ -7,8 +7,10 @@
 
 #include "common/errors.h"
 #include "common/json_writer.h"
+#include "common/yaml_util.h"
 #include "dataset_flags.h"
 #include "factors/loss_factory.h"
+#include "lidar/lidar_deskew.h"
 #include "odometry/frontend/lidar_projection.h"
 #include "odometry/frontend/point_selector.h"
 #include "problems/tracking_problem.h"
@@ -28,6 +30,10 @@ DEFINE_string(cameras, "all", "Cameras to use: all, or a list such as 0,2.");
 DEFINE_string(loss, "huber", "Robust loss: huber, cauchy, tukey, soft_l1, arctan, trivial.");
 DEFINE_double(loss_scale, 9.0, "Loss scale per pattern pixel (intensity units).");
 DEFINE_int32(points, 2000, "Keyframe points for the whole rig.");
+DEFINE_string(twist, "init",
+              "The body's motion that places cameras with a time offset (rig.yaml time_offset_s) at their capture "
+              "time and deskews scans with per-point times, for both frames: init (the initial guess over the "
+              "time between the two frames), gt (the ground truth over the step before each frame) or none.");
 DEFINE_bool(guesses, false, "Also try DSO-style alternative initial guesses if the first fails.");
 DEFINE_string(json, "", "Write the result as JSON to this file.");
 
@@ -41,6 +47,22 @@ Eigen::Isometry3d GroundTruthMotion(const pdlvo::Dataset& reader, int keyframe, 
   return gt[frame].T_w_b.inverse() * gt[keyframe].T_w_b;
 }
 
+// The body's twist ([v; w] per second, body frame) from T_w_b at `from` to
+// T_w_b at `to`; zero when the times do not increase.
+pdlvo::Vector6d TwistBetween(const pdlvo::StampedPose& from, const pdlvo::StampedPose& to) {
+  if (!(to.t > from.t)) return pdlvo::Vector6d::Zero();
+  return pdlvo::SE3Log(from.T_w_b.inverse() * to.T_w_b) / (to.t - from.t);
+}
+
+// The twist of frame `index` from the ground truth: over the step before it
+// (after it, for the first frame).
+pdlvo::Vector6d GroundTruthTwist(const pdlvo::Dataset& reader, int index) {
+  GroundTruthMotion(reader, index, index);  // checks that the pose exists
+  const auto& gt = *reader.ground_truth();
+  if (gt.size() < 2) return pdlvo::Vector6d::Zero();
+  return index > 0 ? TwistBetween(gt[index - 1], gt[index]) : TwistBetween(gt[0], gt[1]);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -49,12 +71,14 @@ int main(int argc, char** argv) {
       "pdlvo_track --sequence=DIR [--format=auto|pdlvo|kitti|nclt] --keyframe=I --frame=J\n"
       "            [--init=identity|gt|constant_velocity]\n"
       "            [--perturb_rot_deg=X --perturb_trans_m=Y --seed=S] [--cross_view=true|false]\n"
-      "            [--cameras=all|0,2,...] [--loss=huber --loss_scale=9] [--json=FILE]\n"
+      "            [--cameras=all|0,2,...] [--loss=huber --loss_scale=9] [--twist=init|gt|none] [--json=FILE]\n"
       "Selects the keyframe's points with LiDAR depth, tracks frame J against keyframe I with photometric\n"
       "residuals between all camera pairs, prints T_cur_kf and, with ground truth, its error.",
       {__FILE__, pdlvo::tools::DatasetFlagsSource()});
   return pdlvo::tools::RunTool("pdlvo_track", [] {
     if (FLAGS_sequence.empty()) throw pdlvo::InputError("--sequence is required (see --help)");
+    if (FLAGS_twist != "init" && FLAGS_twist != "gt" && FLAGS_twist != "none")
+      throw pdlvo::InputError("--twist must be init, gt or none, not '" + FLAGS_twist + "'");
     const std::unique_ptr<pdlvo::Dataset> dataset = pdlvo::tools::OpenDatasetFromFlags(FLAGS_sequence);
     pdlvo::tools::ReportDataset(*dataset, "pdlvo_track");
     const pdlvo::Dataset& reader = *dataset;
@@ -90,15 +114,29 @@ int main(int argc, char** argv) {
     }
     const pdlvo::Frame keyframe = reader.ReadFrame(FLAGS_keyframe);
     const pdlvo::Frame frame = reader.ReadFrame(FLAGS_frame);
+    pdlvo::Vector6d twist_keyframe = pdlvo::Vector6d::Zero(), twist_frame = pdlvo::Vector6d::Zero();
+    if (FLAGS_twist == "init") {
+      // init = T_cur_kf: the body moved by init^-1 between the two frames.
+      twist_keyframe = twist_frame = TwistBetween({keyframe.timestamp, Eigen::Isometry3d::Identity()},
+                                                  {frame.timestamp, init.inverse()});
+    } else if (FLAGS_twist == "gt") {
+      twist_keyframe = GroundTruthTwist(reader, FLAGS_keyframe);
+      twist_frame = GroundTruthTwist(reader, FLAGS_frame);
+    }
+    // The keyframe's depths as the odometry takes them: the scan deskewed to
+    // the frame time, projected into each camera at its capture time.
+    const pdlvo::LidarScan scan = pdlvo::DeskewScan(keyframe.scan, pdlvo::LidarTwist(rig, twist_keyframe));
     pdlvo::SelectionOptions selection;
     selection.target_total = FLAGS_points;
-    const auto points =
-        pdlvo::SelectPoints(keyframe.images, rig, pdlvo::ProjectScan(keyframe.scan, rig, {}), selection);
+    const auto points = pdlvo::SelectPoints(
+        keyframe.images, rig, pdlvo::ProjectScan(scan, rig, pdlvo::CaptureExtrinsics(rig, twist_keyframe), {}),
+        selection);
     pdlvo::Tracker tracker(rig, options);
-    tracker.SetKeyframe(pdlvo::BuildPyramids(keyframe.images, {}), points);
+    tracker.SetKeyframe(pdlvo::BuildPyramids(keyframe.images, {}), points, twist_keyframe);
     const auto current = pdlvo::BuildPyramids(frame.images, {});
-    const pdlvo::TrackingResult r = FLAGS_guesses ? tracker.TrackWithGuesses(current, pdlvo::TrackingGuesses(init), 12.0)
-                                                  : tracker.Track(current, init);
+    const pdlvo::TrackingResult r =
+        FLAGS_guesses ? tracker.TrackWithGuesses(current, pdlvo::TrackingGuesses(init), 12.0, twist_frame)
+                      : tracker.Track(current, init, twist_frame);
 
     const Eigen::Vector3d t = r.T_cur_kf.translation();
     const Eigen::Quaterniond q(r.T_cur_kf.linear());
@@ -112,12 +150,18 @@ int main(int argc, char** argv) {
                   "%.1f, evaluate %.1f, linear solve %.1f, rest of the solver %.1f)\n",
                   l.level, l.residuals, l.rmse, l.iterations, l.time_ms, l.select_ms, l.brightness_ms, l.build_ms,
                   l.evaluate_ms, l.linear_solve_ms, l.solver_other_ms);
-    std::printf("blocks per (keyframe camera, current camera):\n");
-    for (int j = 0; j < r.pair_residuals.rows(); ++j) {
-      std::printf(" ");
-      for (int l = 0; l < r.pair_residuals.cols(); ++l) std::printf(" %5d", r.pair_residuals(j, l));
-      std::printf("\n");
-    }
+    // Per (keyframe camera, current camera): rows are keyframe cameras.
+    const auto print_pairs = [](const char* title, const Eigen::MatrixXd& m, const char* format) {
+      std::printf("%s per (keyframe camera, current camera):\n", title);
+      for (int j = 0; j < m.rows(); ++j) {
+        std::printf(" ");
+        for (int l = 0; l < m.cols(); ++l) std::printf(format, m(j, l));
+        std::printf("\n");
+      }
+    };
+    print_pairs("blocks", r.pair_residuals.cast<double>(), " %5.0f");
+    print_pairs("rmse", r.pair_rmse, " %5.1f");
+    print_pairs("inliers %", 100.0 * r.pair_inlier_fraction, " %5.0f");
     pdlvo::JsonObjectWriter json;
     json.AddBool("success", r.success);
     if (reader.ground_truth()) {
@@ -133,13 +177,18 @@ int main(int argc, char** argv) {
     json.AddNumber("rmse", r.rmse);
     json.AddNumber("inlier_fraction", r.inlier_fraction);
     json.AddNumber("explained_variance", r.explained_variance);
-    std::string pairs = "[";
-    for (int j = 0; j < r.pair_residuals.rows(); ++j) {
-      pairs += j == 0 ? "[" : ", [";
-      for (int l = 0; l < r.pair_residuals.cols(); ++l) pairs += (l == 0 ? "" : ", ") + std::to_string(r.pair_residuals(j, l));
-      pairs += "]";
-    }
-    json.AddRaw("pair_residuals", pairs + "]");
+    const auto json_pairs = [](const Eigen::MatrixXd& m) {
+      std::string text = "[";
+      for (int j = 0; j < m.rows(); ++j) {
+        text += j == 0 ? "[" : ", [";
+        for (int l = 0; l < m.cols(); ++l) text += (l == 0 ? "" : ", ") + pdlvo::ExactNumberText(m(j, l));
+        text += "]";
+      }
+      return text + "]";
+    };
+    json.AddRaw("pair_residuals", json_pairs(r.pair_residuals.cast<double>()));
+    json.AddRaw("pair_rmse", json_pairs(r.pair_rmse));
+    json.AddRaw("pair_inlier_fraction", json_pairs(r.pair_inlier_fraction));
     if (!FLAGS_json.empty()) json.WriteFile(FLAGS_json);
     return r.success ? 0 : 2;
   });

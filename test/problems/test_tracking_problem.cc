@@ -80,6 +80,42 @@ TEST(TrackingProblem, CampusFromIdentityIsAccurate) {
 }
 
 
+// The per-pair figures (pdlvo_track prints them) are the whole's, split: the
+// blocks add up, and the pairs' RMSE and inliers, weighted by their blocks,
+// give the frame's.
+TEST(TrackingProblem, PairFiguresAddUpToTheWhole) {
+  const Sequence& seq = Campus();
+  Tracker tracker(seq.reader->rig(), TrackingOptions());
+  tracker.SetKeyframe(seq.pyramids[0], seq.points[0]);
+  const TrackingResult r = tracker.Track(seq.pyramids[2], Eigen::Isometry3d::Identity());
+  ASSERT_TRUE(r.success) << r.failure;
+  const int n = seq.reader->rig().num_cameras();
+  ASSERT_EQ(r.pair_rmse.rows(), n);
+  ASSERT_EQ(r.pair_inlier_fraction.cols(), n);
+  double blocks = 0.0, squares = 0.0, inliers = 0.0;
+  int cross_pairs = 0;
+  for (int j = 0; j < n; ++j) {
+    for (int l = 0; l < n; ++l) {
+      const int count = r.pair_residuals(j, l);
+      if (count == 0) {
+        EXPECT_EQ(r.pair_rmse(j, l), 0.0);
+        continue;
+      }
+      cross_pairs += j != l;
+      EXPECT_GT(r.pair_rmse(j, l), 0.0);
+      EXPECT_GE(r.pair_inlier_fraction(j, l), 0.0);
+      EXPECT_LE(r.pair_inlier_fraction(j, l), 1.0);
+      blocks += count;
+      squares += count * r.pair_rmse(j, l) * r.pair_rmse(j, l);
+      inliers += count * r.pair_inlier_fraction(j, l);
+    }
+  }
+  EXPECT_GT(cross_pairs, 0);
+  EXPECT_EQ(blocks, r.residuals);
+  EXPECT_NEAR(std::sqrt(squares / blocks), r.rmse, 1e-9 * r.rmse);
+  EXPECT_NEAR(inliers / blocks, r.inlier_fraction, 1e-12);
+}
+
 // The square-root batch hands Ceres the same cost, gradient and Gauss-Newton
 // matrix as one block per observation: the same iterations, the same result
 // (up to rounding), for the default loss and one with rho'' > 0 regions.

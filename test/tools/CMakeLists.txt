@@ -6,3 +6,5 @@ pdlvo_add_gtest(test_pdlvo_run SOURCES test_pdlvo_run.cc LIBS pdlvo_odometry pdl
 add_dependencies(test_pdlvo_run pdlvo_run)
 pdlvo_add_gtest(test_dataset_flags SOURCES test_dataset_flags.cc LIBS pdlvo_io)
 add_dependencies(test_dataset_flags pdlvo_associate)
+pdlvo_add_gtest(test_pdlvo_track SOURCES test_pdlvo_track.cc LIBS pdlvo_synthetic)
+add_dependencies(test_pdlvo_track pdlvo_track)

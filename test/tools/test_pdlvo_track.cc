@@ -1,0 +1,126 @@
+// Runs the built pdlvo_track binary as a user would, on a car_speed render
+// whose cameras fire at staggered times.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+
+#include "synthetic/scenario.h"
+#include "synthetic/synthesizer.h"
+#include "testing/flat_json.h"
+#include "testing/temp_dir.h"
+
+namespace pdlvo {
+namespace {
+
+using testing::TempDir;
+
+// car_speed at half size, cameras triggered 10-90 ms before the frame time,
+// without motion blur; at frames 16-17 the car runs at about 8 m/s, and the
+// latest trigger is 0.7 m from the frame's pose.
+struct StaggeredCarSpeed {
+  StaggeredCarSpeed() {
+    synthetic::Scenario scenario = synthetic::ReadScenarioYaml(PDLVO_DATA_DIR "/scenarios/car_speed.yaml");
+    scenario.blur_samples = 1;
+    const double offsets_s[] = {-0.01, -0.03, -0.05, -0.07, -0.09};
+    for (int c = 0; c < 5; ++c) scenario.rig.cameras.at(c).time_offset_s = offsets_s[c];
+    synthetic::SynthesisOptions options;
+    options.frames = 18;
+    options.scale = 0.5;
+    synthetic::SynthesizeSequence(scenario, dir.File("seq"), options);
+  }
+  TempDir dir;
+};
+
+const StaggeredCarSpeed& Render() {
+  static const StaggeredCarSpeed rendered;
+  return rendered;
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+struct RunResult {
+  int exit_code = -1;
+  std::string err;
+  std::string json_text;
+  std::map<std::string, std::string> json;  // the scalar members
+};
+
+// The text of the array member `key` of `json`: [[...], ...].
+std::string ArrayMember(const std::string& json, const std::string& key) {
+  const std::size_t start = json.find("\"" + key + "\": [");
+  if (start == std::string::npos) return "";
+  const std::size_t open = json.find('[', start), close = json.find("]]", open);
+  return close == std::string::npos ? "" : json.substr(open, close + 2 - open);
+}
+
+RunResult RunTrack(const std::string& args) {
+  const TempDir& dir = Render().dir;
+  const std::string command = "'" PDLVO_BIN_DIR "/pdlvo_track' --sequence=" + dir.File("seq") + " " + args +
+                              " --json=" + dir.File("out.json") + " >/dev/null 2>'" + dir.File("stderr") + "'";
+  std::remove(dir.File("out.json").c_str());
+  const int status = std::system(command.c_str());
+  RunResult result;
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  result.err = ReadText(dir.File("stderr"));
+  result.json_text = ReadText(dir.File("out.json"));
+  if (!result.json_text.empty()) result.json = testing::ParseFlatJson(result.json_text);
+  return result;
+}
+
+// The cameras' capture times follow the body's motion given by --twist: the
+// ground truth's steps (each frame's cameras fire within the step before
+// it), the initial guess over the two frames, or none (every camera at the
+// frame time). Measured: 1.10 cm, 1.90 cm and 1.23 cm; on PandaSet's
+// real rig, whose body pitches at up to 3.5 degrees per second, the ground
+// truth's steps bring frame 35 from 1.6 cm / 0.20 degrees to 0.2 cm / 0.04
+// degrees (docs/measurements.md).
+TEST(PdlvoTrack, CameraTriggerTimesFollowTheMotion) {
+  const RunResult gt = RunTrack("--keyframe=16 --frame=17 --init=gt --twist=gt");
+  ASSERT_EQ(gt.exit_code, 0) << gt.err;
+  const RunResult init = RunTrack("--keyframe=16 --frame=17 --init=gt --twist=init");
+  const RunResult none = RunTrack("--keyframe=16 --frame=17 --init=gt --twist=none");
+  ASSERT_EQ(gt.json.at("success"), "true");
+  const double gt_error = std::stod(gt.json.at("trans_err_m"));
+  const double init_error = std::stod(init.json.at("trans_err_m")), none_error = std::stod(none.json.at("trans_err_m"));
+  std::printf("staggered car_speed, frame 17 against 16: error %.4f m (--twist=gt), %.4f m (init), %.4f m (none)\n",
+              gt_error, init_error, none_error);
+  EXPECT_LT(gt_error, 0.02);
+  // Each choice reaches the problem.
+  EXPECT_GT(std::abs(init_error - gt_error), 1e-3);
+  EXPECT_GT(std::abs(none_error - gt_error), 1e-3);
+}
+
+TEST(PdlvoTrack, ReportsEveryPairsFigures) {
+  const RunResult r = RunTrack("--keyframe=16 --frame=17 --init=gt");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* key : {"pair_residuals", "pair_rmse", "pair_inlier_fraction"}) {
+    const std::string matrix = ArrayMember(r.json_text, key);
+    // 5 cameras: [[5 numbers], ... 5 rows].
+    EXPECT_EQ(std::count(matrix.begin(), matrix.end(), '['), 6) << key << " = " << matrix;
+    EXPECT_EQ(std::count(matrix.begin(), matrix.end(), ','), 24) << key << " = " << matrix;
+  }
+}
+
+TEST(PdlvoTrack, BadTwistIsOneErrorLine) {
+  const RunResult r = RunTrack("--keyframe=16 --frame=17 --twist=sideways");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err.rfind("pdlvo_track: error: ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find("--twist"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
+}
+
+}  // namespace
+}  // namespace pdlvo
