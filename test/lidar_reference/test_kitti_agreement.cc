@@ -13,24 +13,20 @@
 #include "evaluation/trajectory_metrics.h"
 #include "io/trajectory_io.h"
 #include "testing/flat_json.h"
+#include "testing/read_text.h"
 #include "testing/shared_data.h"
 #include "testing/temp_dir.h"
 
 namespace pdlvo {
 namespace {
 
+using testing::ReadText;
+
 const std::string kDrive = PDLVO_SHARED_DIR "/data/kitti_2011_09_26_sfnd";
 
 int RunCommand(const std::string& command) {
   const int status = std::system(command.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
 }
 
 TEST(KittiAgreement, VisualOdometryAgreesWithTheLidarReference) {

@@ -16,11 +16,14 @@
 #include "io/sequence.h"
 #include "io/trajectory_io.h"
 #include "synthetic/synthesizer.h"
+#include "testing/read_text.h"
 #include "testing/rendered_sequence.h"
 #include "testing/temp_dir.h"
 
 namespace pdlvo {
 namespace {
+
+using testing::ReadText;
 
 constexpr int kFrames = 60;
 
@@ -178,13 +181,6 @@ TEST(LidarOdometry, RejectsBadOptionsAndEmptyScans) {
   EXPECT_THROW(ParseRegistrationMethod("icp", "--method"), InputError);
   LidarOdometry odometry(Eigen::Isometry3d::Identity(), LidarOdometryOptions());
   EXPECT_THROW(odometry.Process(LidarScan(), 0.0), InputError);
-}
-
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
 }
 
 int RunTool(const testing::TempDir& dir, const std::string& args) {

@@ -8,17 +8,13 @@
 #include <sstream>
 
 #include "common/errors.h"
+#include "testing/read_text.h"
 #include "testing/temp_dir.h"
 
 namespace pdlvo {
 namespace {
 
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using testing::ReadText;
 
 // The written form of `options` (every key, exact numbers).
 std::string Written(const OdometryOptions& options, const testing::TempDir& dir) {

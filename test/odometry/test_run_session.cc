@@ -17,11 +17,14 @@
 #include "odometry/mapper.h"
 #include "testing/flat_json.h"
 #include "testing/random_pose.h"
+#include "testing/read_text.h"
 #include "testing/rendered_sequence.h"
 #include "testing/temp_dir.h"
 
 namespace pdlvo {
 namespace {
+
+using testing::ReadText;
 
 constexpr int kFrames = 16;
 
@@ -29,13 +32,6 @@ constexpr int kFrames = 16;
 const SequenceReader& Sequence() {
   static const testing::RenderedSequence rendered("campus_day", kFrames, 0.5);
   return *rendered.reader;
-}
-
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
 }
 
 // A dataset whose frames are only their index and time, counting the reads;

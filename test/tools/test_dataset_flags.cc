@@ -7,12 +7,14 @@
 #include <sstream>
 #include <string>
 
+#include "testing/read_text.h"
 #include "testing/shared_data.h"
 #include "testing/temp_dir.h"
 
 namespace pdlvo {
 namespace {
 
+using testing::ReadText;
 using testing::TempDir;
 
 const std::string kTool = PDLVO_BIN_DIR "/pdlvo_associate";
@@ -23,13 +25,6 @@ struct RunResult {
   std::string out;
   std::string err;
 };
-
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 RunResult RunAssociate(const TempDir& dir, const std::string& args) {
   const std::string command =

@@ -16,6 +16,7 @@
 #include "evaluation/trajectory_metrics.h"
 #include "io/trajectory_io.h"
 #include "testing/flat_json.h"
+#include "testing/read_text.h"
 #include "testing/shared_data.h"
 #include "testing/temp_dir.h"
 
@@ -23,6 +24,7 @@ namespace pdlvo {
 namespace {
 
 using testing::ParseFlatJson;
+using testing::ReadText;
 using testing::TempDir;
 
 const std::string kTool = PDLVO_BIN_DIR "/pdlvo_eval";
@@ -33,13 +35,6 @@ struct RunResult {
   std::string out;
   std::string err;
 };
-
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 // Runs pdlvo_eval with `args`, capturing stdout and stderr in `dir`.
 RunResult RunEval(const TempDir& dir, const std::string& args) {

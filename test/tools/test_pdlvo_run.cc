@@ -17,22 +17,17 @@
 #include "odometry/odometry_config.h"
 #include "synthetic/synthesizer.h"
 #include "testing/flat_json.h"
+#include "testing/read_text.h"
 #include "testing/temp_dir.h"
 
 namespace pdlvo {
 namespace {
 
 using testing::ParseFlatJson;
+using testing::ReadText;
 using testing::TempDir;
 
 const std::string kTool = PDLVO_BIN_DIR "/pdlvo_run";
-
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 // campus_day, 8 frames at half size.
 struct RenderedSequence {

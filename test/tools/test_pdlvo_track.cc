@@ -15,11 +15,13 @@
 #include "synthetic/scenario.h"
 #include "synthetic/synthesizer.h"
 #include "testing/flat_json.h"
+#include "testing/read_text.h"
 #include "testing/temp_dir.h"
 
 namespace pdlvo {
 namespace {
 
+using testing::ReadText;
 using testing::TempDir;
 
 // car_speed at half size, cameras triggered 10-90 ms before the frame time,
@@ -42,13 +44,6 @@ struct StaggeredCarSpeed {
 const StaggeredCarSpeed& Render() {
   static const StaggeredCarSpeed rendered;
   return rendered;
-}
-
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
 }
 
 struct RunResult {
