@@ -143,8 +143,8 @@ int main(int argc, char** argv) {
     pdlvo::SelectionStats stats;
     const auto points = pdlvo::SelectPoints(frame.images, rig, projections, selection, &stats);
 
-    std::printf("%-8s %12s %10s %10s %12s %12s\n", "camera", "lidar_in_view", "candidates", "selected", "median_rel",
-                "outliers>5%");
+    std::printf("%-8s %12s %10s %10s %12s %12s %12s\n", "camera", "lidar_in_view", "candidates", "selected", "median_rel",
+                "outliers>5%", "mean_signed");
     std::vector<pdlvo::JsonObjectWriter> cameras;
     int total = 0;
     for (int c = 0; c < rig.num_cameras(); ++c) {
@@ -163,11 +163,12 @@ int main(int argc, char** argv) {
         const pdlvo::DepthErrorStats e = pdlvo::EvaluateDepth(points, c, depth);
         json.AddNumber("median_rel_err", e.median_rel_err);
         json.AddNumber("outlier_frac", e.outlier_frac);
-        std::printf("%-8d %12zu %10d %10d %12.5f %12.4f\n", c, projections[c].size(), stats.candidates[c],
-                    stats.selected[c], e.median_rel_err, e.outlier_frac);
+        json.AddNumber("mean_signed_rel_err", e.mean_signed_rel_err);
+        std::printf("%-8d %12zu %10d %10d %12.5f %12.4f %12.5f\n", c, projections[c].size(), stats.candidates[c],
+                    stats.selected[c], e.median_rel_err, e.outlier_frac, e.mean_signed_rel_err);
       } else {
-        std::printf("%-8d %12zu %10d %10d %12s %12s\n", c, projections[c].size(), stats.candidates[c],
-                    stats.selected[c], "-", "-");
+        std::printf("%-8d %12zu %10d %10d %12s %12s %12s\n", c, projections[c].size(), stats.candidates[c],
+                    stats.selected[c], "-", "-", "-");
       }
       cameras.push_back(json);
     }

@@ -24,15 +24,23 @@ double GroundTruthDepthAt(const cv::Mat& depth_mm, const Eigen::Vector2d& pixel)
 
 DepthErrorStats EvaluateDepth(const std::vector<DepthPoint>& points, int camera, const cv::Mat& depth_mm) {
   std::vector<double> errors;
+  double signed_sum = 0.0;
+  int within = 0;
   for (const DepthPoint& p : points) {
     if (p.camera != camera) continue;
     const double gt = GroundTruthDepthAt(depth_mm, p.pixel);
     if (gt <= 0.0) continue;
-    errors.push_back(std::abs(p.depth - gt) / gt);
+    const double relative = (p.depth - gt) / gt;
+    errors.push_back(std::abs(relative));
+    if (std::abs(relative) <= 0.05) {
+      signed_sum += relative;
+      ++within;
+    }
   }
   DepthErrorStats stats;
   stats.points = static_cast<int>(errors.size());
   if (errors.empty()) return stats;
+  stats.mean_signed_rel_err = within > 0 ? signed_sum / within : 0.0;
   std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
   stats.median_rel_err = errors[errors.size() / 2];
   stats.outlier_frac =

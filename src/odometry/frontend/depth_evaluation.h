@@ -13,6 +13,9 @@ struct DepthErrorStats {
   int points = 0;               // points with a ground-truth depth
   double median_rel_err = 0.0;  // median |d - d_gt| / d_gt
   double outlier_frac = 0.0;    // fraction with relative error above 5%
+  // mean (d - d_gt) / d_gt over the points within 5%: a bias of the depths
+  // (negative: too near), which motion estimated from them inherits as a scale.
+  double mean_signed_rel_err = 0.0;
 };
 
 // The ground-truth depth (metres) at a sub-pixel position of a 16-bit
