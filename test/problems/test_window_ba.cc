@@ -362,6 +362,59 @@ TEST(WindowBA, FirstEstimateJacobiansKeepOneGaugeForResidualsAndPrior) {
   EXPECT_GT(without, 1000.0 * with);
 }
 
+// Marginalising a keyframe leaves the window's system, at the current
+// estimate, the Schur complement of what it was: the prior replaces the
+// residuals that touched the keyframe and the old prior. With first-estimate
+// Jacobians the new prior is expanded at the kept keyframes' first estimates,
+// not where they are now, and this must still hold: the same curvature, and
+// the same gradient at the current estimate.
+TEST(WindowBA, MarginalisingWithFirstEstimatesLeavesTheSchurComplement) {
+  WindowBAOptions options;
+  options.first_estimate_jacobians = true;
+  WindowBA ba = TheWindow().Make(0.3, 0.03, 5, options);
+  ba.Optimize();
+  ba.Marginalize(ba.keyframes()[1].id);
+  // Move the kept keyframes off their first estimates, as the BA would.
+  std::mt19937 rng(3);
+  for (const WindowKeyframe& k : std::vector<WindowKeyframe>(ba.keyframes())) {
+    Vector6d xi;
+    xi << 0.01 * testing::RandomVector3(rng, 1.0), 0.001 * testing::RandomVector3(rng, 1.0);
+    ba.keyframe(k.id)->T_w_b = PoseToVector(PoseFromArray(k.T_w_b.data()) * SE3Exp(xi));
+  }
+  Eigen::MatrixXd H;
+  Eigen::VectorXd g;
+  ba.Linearize(&H, &g);
+  const int leaving = 1, n = static_cast<int>(ba.keyframes().size());
+  std::vector<int> kept;
+  for (int k = 0; k < n; ++k)
+    if (k != leaving) kept.push_back(k);
+  const int r = 6 * static_cast<int>(kept.size());
+  Eigen::MatrixXd Hrr(r, r), Hrm(r, 6);
+  Eigen::VectorXd gr(r);
+  for (int a = 0; a < static_cast<int>(kept.size()); ++a) {
+    gr.segment<6>(6 * a) = g.segment<6>(6 * kept[a]);
+    Hrm.middleRows<6>(6 * a) = H.block<6, 6>(6 * kept[a], 6 * leaving);
+    for (int b = 0; b < static_cast<int>(kept.size()); ++b)
+      Hrr.block<6, 6>(6 * a, 6 * b) = H.block<6, 6>(6 * kept[a], 6 * kept[b]);
+  }
+  const Eigen::Matrix<double, 6, 6> Hmm_inv = H.block<6, 6>(6 * leaving, 6 * leaving).inverse();
+  const Eigen::MatrixXd H_star = Hrr - Hrm * Hmm_inv * Hrm.transpose();
+  const Eigen::VectorXd g_star = gr - Hrm * Hmm_inv * g.segment<6>(6 * leaving);
+
+  ba.Marginalize(ba.keyframes()[leaving].id);
+  Eigen::MatrixXd H_after;
+  Eigen::VectorXd g_after;
+  ba.Linearize(&H_after, &g_after);
+  EXPECT_LT((H_after - H_star).norm(), 1e-6 * H_star.norm());
+  EXPECT_LT((g_after - g_star).norm(), 1e-4 * g_star.norm()) << g_after.norm() << " vs " << g_star.norm();
+  // At least one kept keyframe is expanded away from where it is now.
+  const MarginalizationPrior& prior = *ba.prior();
+  bool away = false;
+  for (std::size_t i = 0; i < prior.keyframe_ids().size(); ++i)
+    away |= !prior.linearization_points()[i].isApprox(ba.keyframe(prior.keyframe_ids()[i])->T_w_b);
+  EXPECT_TRUE(away);
+}
+
 TEST(WindowBA, FirstEstimateJacobiansNeedAnalyticDerivatives) {
   WindowBAOptions options;
   options.first_estimate_jacobians = true;
