@@ -22,6 +22,7 @@
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <utility>
 
 #include "factors/photometric_observation.h"
@@ -94,11 +95,14 @@ struct BAResidual {
   static constexpr int kNumPoses = 2;
   using Linearization = PhotometricLinearization<N, 2>;
 
-  // first_estimates: host, target; null = the current estimate.
+  // first_estimates: host, target (pose storage, read here); null = the
+  // current estimate.
   explicit BAResidual(const PhotometricObservation<N>& observation,
                       std::array<const double*, 2> first_estimates = {nullptr, nullptr})
-      : obs(observation), p_bk(observation.HostPointInBody()), first_estimates(first_estimates) {
+      : obs(observation), p_bk(observation.HostPointInBody()) {
     obs.CheckTarget();
+    for (int i = 0; i < 2; ++i)
+      if (first_estimates[i] != nullptr) first_estimate[i].emplace(first_estimates[i]);
   }
 
   void Evaluate(const PoseEvaluation* x, double* residuals, Linearization* lin) const {
@@ -111,9 +115,9 @@ struct BAResidual {
     }
     Eigen::Matrix<double, 2, 3> B;
     const bool inside = obs.ResidualsAndJacobian(p_bf, residuals, &lin->G, &B);  // G, B zero outside
-    if (inside && (first_estimates[0] != nullptr || first_estimates[1] != nullptr)) {
-      const PoseEvaluation k0 = first_estimates[0] != nullptr ? PoseEvaluation(first_estimates[0]) : k;
-      const PoseEvaluation f0 = first_estimates[1] != nullptr ? PoseEvaluation(first_estimates[1]) : f;
+    if (inside && (first_estimate[0] || first_estimate[1])) {
+      const PoseEvaluation& k0 = first_estimate[0] ? *first_estimate[0] : k;
+      const PoseEvaluation& f0 = first_estimate[1] ? *first_estimate[1] : f;
       const Eigen::Vector3d p_bf0 = f0.R.transpose() * (k0.R * p_bk + k0.t - f0.t);
       Geometry(obs.ProjectionJacobian(p_bf0), k0, f0, p_bf0, &lin->D);
       return;
@@ -134,7 +138,7 @@ struct BAResidual {
 
   PhotometricObservation<N> obs;
   Eigen::Vector3d p_bk;
-  std::array<const double*, 2> first_estimates;  // not owned; must outlive the evaluations
+  std::array<std::optional<PoseEvaluation>, 2> first_estimate;  // host, target, unpacked once
 };
 
 // One Ceres block per observation: G * D per pose, lifted to the 7 ambient

@@ -274,9 +274,9 @@ void FinishSelection(const BlockSelectionOptions& options, bool estimate, std::v
 // is the reference: the block is then over its target pose alone, which is
 // T_target_host (tracking); otherwise over (T_w_host, T_w_target) (BA).
 // The cost functions go to `owned`: the problem must not take ownership.
-// `first_estimates`, empty or one per pose index: the pose (storage) at which
-// BA blocks take their geometric Jacobians (BAResidual), null for the current
-// estimate; not with automatic derivatives.
+// `first_estimates`, empty or one per pose index: the pose (storage, read
+// here) at which BA blocks take their geometric Jacobians (BAResidual), null
+// for the current estimate; not with automatic derivatives.
 template <int N>
 void AddBlocks(const std::vector<PhotometricBlock<N>>& blocks, BlockForm form, ceres::LossFunction* loss,
                const std::vector<double*>& poses, ceres::Problem* problem,

@@ -247,6 +247,17 @@ void MoveWorld(WindowBA& ba, const Eigen::Isometry3d& G) {
     ba.keyframe(k.id)->T_w_b = PoseToVector(G * PoseFromArray(k.T_w_b.data()));
 }
 
+// Each keyframe of `from` moved its own way from where it is there: about
+// `move_m` metres and 0.1 * move_m radians.
+void MoveApart(const std::vector<WindowKeyframe>& from, double move_m, unsigned seed, WindowBA* ba) {
+  std::mt19937 rng(seed);
+  for (const WindowKeyframe& k : from) {
+    Vector6d xi;
+    xi << move_m * testing::RandomVector3(rng, 1.0), 0.1 * move_m * testing::RandomVector3(rng, 1.0);
+    ba->keyframe(k.id)->T_w_b = PoseToVector(PoseFromArray(k.T_w_b.data()) * SE3Exp(xi));
+  }
+}
+
 // The prior's largest curvature along the gauge (the photometric residuals do
 // not change when the whole window moves by G = Exp(e d)), relative to its
 // largest curvature in any direction: |dr/de|^2 / sigma_max(J0)^2 over the six
@@ -295,12 +306,7 @@ TEST(WindowBA, ThePriorStaysBlindToTheGaugeAsTheKeyframesMove) {
   // Keyframes moved apart, each its own way (rotation, translation).
   std::vector<double> curvature;
   for (double move : {0.001, 0.01, 0.1}) {
-    std::mt19937 rng(11);
-    for (const WindowKeyframe& k : at_x0) {
-      Vector6d xi;
-      xi << move * testing::RandomVector3(rng, 1.0), 0.1 * move * testing::RandomVector3(rng, 1.0);
-      ba.keyframe(k.id)->T_w_b = PoseToVector(PoseFromArray(k.T_w_b.data()) * SE3Exp(xi));
-    }
+    MoveApart(at_x0, move, 11, &ba);
     curvature.push_back(GaugeCurvature(ba));
     std::printf("keyframes moved %.3f m, %.3f rad from x0: gauge curvature of the prior %.3g of its largest\n", move,
                 0.1 * move, curvature.back());
@@ -323,12 +329,7 @@ double GaugeCurvatureOfTheSystemAtX0(const WindowBAOptions& options, double move
   ba.Marginalize(ba.keyframes()[2].id);
   const std::vector<WindowKeyframe> at_x0 = ba.keyframes();
   EXPECT_EQ(ba.prior()->keyframe_ids().size(), at_x0.size());  // the prior ties every keyframe left
-  std::mt19937 rng(11);
-  for (const WindowKeyframe& k : at_x0) {
-    Vector6d xi;
-    xi << move * testing::RandomVector3(rng, 1.0), 0.1 * move * testing::RandomVector3(rng, 1.0);
-    ba.keyframe(k.id)->T_w_b = PoseToVector(PoseFromArray(k.T_w_b.data()) * SE3Exp(xi));
-  }
+  MoveApart(at_x0, move, 11, &ba);
   Eigen::MatrixXd H;
   Eigen::VectorXd g;
   ba.Linearize(&H, &g);
@@ -375,12 +376,7 @@ TEST(WindowBA, MarginalisingWithFirstEstimatesLeavesTheSchurComplement) {
   ba.Optimize();
   ba.Marginalize(ba.keyframes()[1].id);
   // Move the kept keyframes off their first estimates, as the BA would.
-  std::mt19937 rng(3);
-  for (const WindowKeyframe& k : std::vector<WindowKeyframe>(ba.keyframes())) {
-    Vector6d xi;
-    xi << 0.01 * testing::RandomVector3(rng, 1.0), 0.001 * testing::RandomVector3(rng, 1.0);
-    ba.keyframe(k.id)->T_w_b = PoseToVector(PoseFromArray(k.T_w_b.data()) * SE3Exp(xi));
-  }
+  MoveApart(std::vector<WindowKeyframe>(ba.keyframes()), 0.01, 3, &ba);
   Eigen::MatrixXd H;
   Eigen::VectorXd g;
   ba.Linearize(&H, &g);
