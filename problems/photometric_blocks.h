@@ -202,17 +202,30 @@ bool AddCandidate(const HostSample<N>& host, const CameraView& host_view, const 
 }
 
 // The brightness of every pair that has blocks, re-estimated from their
-// intensities starting from its current value.
+// pattern intensities starting from its current value. The samples are laid
+// out pair by pair in one array (a counting sort), so that each pair's fit
+// runs over contiguous memory.
 template <int N>
 void EstimatePairBrightness(const BlockSelectionOptions& options, const std::vector<PhotometricBlock<N>>& blocks,
                             std::vector<Brightness>* brightness) {
-  std::vector<std::vector<IntensityPair>> samples(brightness->size());
+  const int pairs = static_cast<int>(brightness->size());
+  std::vector<int> begin(pairs + 1, 0);
   for (const PhotometricBlock<N>& b : blocks) {
-    CHECK(b.pair >= 0 && b.pair < static_cast<int>(brightness->size())) << "block of an unknown pair";
-    for (int m = 0; m < N; ++m) samples[b.pair].push_back({b.obs.host_intensities[m], b.target_values[m]});
+    CHECK(b.pair >= 0 && b.pair < pairs) << "block of an unknown pair";
+    begin[b.pair + 1] += N;
   }
-  for (std::size_t p = 0; p < samples.size(); ++p) {
-    if (!samples[p].empty()) (*brightness)[p] = EstimateBrightness(samples[p], (*brightness)[p], options.loss_scale);
+  for (int p = 0; p < pairs; ++p) begin[p + 1] += begin[p];
+  std::vector<IntensityPair> samples(begin[pairs]);
+  std::vector<int> next(begin.begin(), begin.end() - 1);
+  for (const PhotometricBlock<N>& b : blocks) {
+    IntensityPair* out = samples.data() + next[b.pair];
+    for (int m = 0; m < N; ++m) out[m] = {b.obs.host_intensities[m], b.target_values[m]};
+    next[b.pair] += N;
+  }
+  for (int p = 0; p < pairs; ++p) {
+    const int count = begin[p + 1] - begin[p];
+    if (count > 0)
+      (*brightness)[p] = EstimateBrightness(samples.data() + begin[p], count, (*brightness)[p], options.loss_scale);
   }
 }
 

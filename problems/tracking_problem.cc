@@ -40,6 +40,54 @@ std::vector<std::vector<std::optional<HostSample<N>>>> SampleKeyframe(
   return hosts;
 }
 
+// The level's figures at its solution T (target body <- keyframe body) over
+// the blocks of its last solve: RMSE per pattern pixel, inliers, and per
+// camera pair the blocks, their RMSE and inliers; the explained variance is
+// 1 - sum r^2 / sum (target - pair mean)^2 over the pairs.
+template <int N>
+void Summarise(const std::vector<PhotometricBlock<N>>& blocks,
+               const std::vector<std::vector<std::optional<HostSample<N>>>>& hosts, int level,
+               const Eigen::Isometry3d& T, int n, double loss_scale, TrackingLevelStats* stats,
+               TrackingResult* result) {
+  double sq = 0.0;
+  int inliers = 0;
+  Eigen::VectorXd pair_sum = Eigen::VectorXd::Zero(n * n), pair_sq = pair_sum, pair_count = pair_sum;
+  Eigen::VectorXd pair_residual_sq = pair_sum, pair_inliers = pair_sum;
+  for (const PhotometricBlock<N>& b : blocks) {
+    double r[N];
+    b.obs.Residuals(Eigen::Vector3d(T * hosts[b.point][level]->p_body), r);
+    double block_sq = 0.0;
+    for (int m = 0; m < N; ++m) {
+      block_sq += r[m] * r[m];
+      const double target = r[m] + b.obs.a * b.obs.host_intensities[m] + b.obs.b;
+      pair_sum[b.pair] += target;
+      pair_sq[b.pair] += target * target;
+    }
+    pair_count[b.pair] += N;
+    sq += block_sq;
+    const bool inlier = block_sq <= N * 4.0 * loss_scale * loss_scale;
+    inliers += inlier;
+    pair_residual_sq[b.pair] += block_sq;
+    pair_inliers[b.pair] += inlier;
+  }
+  double spread = 0.0;  // sum over pairs of (target - pair mean)^2
+  for (int p = 0; p < n * n; ++p)
+    if (pair_count[p] > 0) spread += pair_sq[p] - pair_sum[p] * pair_sum[p] / pair_count[p];
+  result->explained_variance = spread > 0.0 ? 1.0 - sq / spread : 0.0;
+  stats->rmse = std::sqrt(sq / (N * blocks.size()));
+  result->inlier_fraction = static_cast<double>(inliers) / blocks.size();
+  result->pair_residuals = Eigen::MatrixXi::Zero(n, n);
+  result->pair_rmse = Eigen::MatrixXd::Zero(n, n);
+  result->pair_inlier_fraction = Eigen::MatrixXd::Zero(n, n);
+  for (int p = 0; p < n * n; ++p) {
+    const int count = static_cast<int>(pair_count[p]) / N;
+    result->pair_residuals(p / n, p % n) = count;
+    if (count == 0) continue;
+    result->pair_rmse(p / n, p % n) = std::sqrt(pair_residual_sq[p] / pair_count[p]);
+    result->pair_inlier_fraction(p / n, p % n) = pair_inliers[p] / count;
+  }
+}
+
 }  // namespace
 
 Tracker::Tracker(const Rig& rig, const TrackingOptions& options)
@@ -117,6 +165,7 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
     const std::vector<CameraView> views = MakeViews(rig_, current, masks_, extrinsics, cameras_, level);
     const std::vector<CameraView>& keyframe_views = keyframe_views_[level];
     const int passes = level < options_.single_selection_below ? 1 : options_.reselections;
+    std::vector<PhotometricBlock<N>> solved;  // the blocks of the level's last solve
     for (int pass = 0; pass < passes; ++pass) {
       auto phase_start = std::chrono::steady_clock::now();
       // Adds the time since the last call to *ms.
@@ -175,47 +224,10 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
       double solve_ms = 0.0;
       lap(&solve_ms);
       stats.solver_other_ms += solve_ms - evaluate_ms - linear_ms;
-      // RMSE per pattern pixel over the blocks at the solution.
-      // Explained variance per pair: 1 - sum r^2 / sum (target - pair mean)^2.
-      double sq = 0.0;
-      int inliers = 0;
-      const Eigen::Isometry3d T_new = PoseFromArray(x.data());
-      Eigen::VectorXd pair_sum = Eigen::VectorXd::Zero(n * n), pair_sq = pair_sum, pair_count = pair_sum;
-      Eigen::VectorXd pair_residual_sq = pair_sum, pair_inliers = pair_sum;
-      for (const PhotometricBlock<N>& b : blocks) {
-        double r[N];
-        b.obs.Residuals(Eigen::Vector3d(T_new * hosts[b.point][level]->p_body), r);
-        double block_sq = 0.0;
-        for (int m = 0; m < N; ++m) {
-          block_sq += r[m] * r[m];
-          const double target = r[m] + b.obs.a * b.obs.host_intensities[m] + b.obs.b;
-          pair_sum[b.pair] += target;
-          pair_sq[b.pair] += target * target;
-        }
-        pair_count[b.pair] += N;
-        sq += block_sq;
-        const bool inlier = block_sq <= N * 4.0 * options_.loss_scale * options_.loss_scale;
-        inliers += inlier;
-        pair_residual_sq[b.pair] += block_sq;
-        pair_inliers[b.pair] += inlier;
-      }
-      double spread = 0.0;  // sum over pairs of (target - pair mean)^2
-      for (int p = 0; p < n * n; ++p)
-        if (pair_count[p] > 0) spread += pair_sq[p] - pair_sum[p] * pair_sum[p] / pair_count[p];
-      result.explained_variance = spread > 0.0 ? 1.0 - sq / spread : 0.0;
-      stats.rmse = std::sqrt(sq / (N * blocks.size()));
-      result.inlier_fraction = static_cast<double>(inliers) / blocks.size();
-      result.pair_residuals = Eigen::MatrixXi::Zero(n, n);
-      result.pair_rmse = Eigen::MatrixXd::Zero(n, n);
-      result.pair_inlier_fraction = Eigen::MatrixXd::Zero(n, n);
-      for (int p = 0; p < n * n; ++p) {
-        const int count = static_cast<int>(pair_count[p]) / N;
-        result.pair_residuals(p / n, p % n) = count;
-        if (count == 0) continue;
-        result.pair_rmse(p / n, p % n) = std::sqrt(pair_residual_sq[p] / pair_count[p]);
-        result.pair_inlier_fraction(p / n, p % n) = pair_inliers[p] / count;
-      }
+      solved = std::move(blocks);
     }
+    if (!solved.empty())
+      Summarise(solved, hosts, level, PoseFromArray(x.data()), n, options_.loss_scale, &stats, &result);
     stats.time_ms = ElapsedMs(level_start);
     result.iterations += stats.iterations;
     result.levels.push_back(stats);
