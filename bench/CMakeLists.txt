@@ -17,3 +17,7 @@ target_compile_definitions(pdlvo_bench_rig_scaling PRIVATE PDLVO_DATA_DIR="${PDL
 add_executable(pdlvo_bench_read bench_read.cc)
 target_link_libraries(pdlvo_bench_read PRIVATE pdlvo_io pdlvo_synthetic benchmark::benchmark)
 target_compile_definitions(pdlvo_bench_read PRIVATE PDLVO_DATA_DIR="${PDLVO_DATA_DIR}")
+
+add_executable(pdlvo_bench_keyframe bench_keyframe.cc)
+target_link_libraries(pdlvo_bench_keyframe PRIVATE pdlvo_problems pdlvo_odometry pdlvo_synthetic benchmark::benchmark)
+target_compile_definitions(pdlvo_bench_keyframe PRIVATE PDLVO_DATA_DIR="${PDLVO_DATA_DIR}")

@@ -1,5 +1,6 @@
 #include "odometry/frontend/point_selector.h"
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -27,10 +28,21 @@ cv::Mat1f BlockMedians(const ImageF& magnitude, const cv::Mat& mask, int block_s
   std::vector<float> values, scratch;
   for (int by = 0; by < bh; ++by) {
     for (int bx = 0; bx < bw; ++bx) {
-      values.clear();
-      for (int y = by * block_size; y < std::min(magnitude.rows, (by + 1) * block_size); ++y)
-        for (int x = bx * block_size; x < std::min(magnitude.cols, (bx + 1) * block_size); ++x)
-          if (usable(y, x)) values.push_back(magnitude(y, x));
+      // Filled by index into a block-sized buffer: a push_back per pixel cost
+      // as much as the median itself.
+      values.resize(static_cast<std::size_t>(block_size) * block_size);
+      std::size_t n = 0;
+      const int x_begin = bx * block_size, x_end = std::min(magnitude.cols, (bx + 1) * block_size);
+      for (int y = by * block_size; y < std::min(magnitude.rows, (by + 1) * block_size); ++y) {
+        const float* row = magnitude.ptr<float>(y);
+        if (mask.empty()) {
+          for (int x = x_begin; x < x_end; ++x) values[n++] = row[x];
+        } else {
+          for (int x = x_begin; x < x_end; ++x)
+            if (usable(y, x)) values[n++] = row[x];
+        }
+      }
+      values.resize(n);
       medians(by, bx) = values.empty() ? 0.0f : MedianOfNonNegative(values, &scratch);
     }
   }
@@ -77,12 +89,19 @@ std::vector<Candidate> FindCandidates(const ImageF& image, const cv::Mat& mask,
   ImageF gx, gy;
   ComputeGradients(image, &gx, &gy);
   ImageF magnitude(image.rows, image.cols);
-  for (int y = 0; y < image.rows; ++y)
-    for (int x = 0; x < image.cols; ++x) {
-      // As glibc's hypotf: in double, where the squares of floats are exact.
-      const double dx = gx(y, x), dy = gy(y, x);
-      magnitude(y, x) = static_cast<float>(std::sqrt(dx * dx + dy * dy));
-    }
+  Eigen::ArrayXd dx(image.cols), dy(image.cols), norm(image.cols);
+  for (int y = 0; y < image.rows; ++y) {
+    // As glibc's hypotf: in double, where the squares of floats are exact.
+    // Eigen's array sqrt is the same correctly rounded sqrt, vectorised
+    // (std::sqrt's errno path keeps the compiler from it); one statement per
+    // step, as the conversions would keep Eigen from vectorising the rest.
+    using Row = Eigen::Map<const Eigen::ArrayXf>;
+    dx = Row(gx.ptr<float>(y), image.cols).cast<double>();
+    dy = Row(gy.ptr<float>(y), image.cols).cast<double>();
+    norm = dx * dx + dy * dy;
+    norm = norm.sqrt();
+    Eigen::Map<Eigen::ArrayXf>(magnitude.ptr<float>(y), image.cols) = norm.cast<float>();
+  }
   const cv::Mat1f medians = BlockMedians(magnitude, mask, options.block_size);
   const ImageSampler sample_gradient(magnitude);
 
