@@ -59,12 +59,26 @@ void ComputeGradients(const ImageF& image, ImageF* gx, ImageF* gy) {
     const float dy_scale = (y == 0 || y == h - 1) ? 1.0f : 0.5f;
     float* ox = gx->ptr<float>(y);
     float* oy = gy->ptr<float>(y);
-    for (int x = 0; x < w; ++x) {
+    const auto at = [&](int x) {
       const int xl = std::max(x - 1, 0), xr = std::min(x + 1, w - 1);
       const float dx_scale = (x == 0 || x == w - 1) ? 1.0f : 0.5f;
       ox[x] = w > 1 ? dx_scale * (row[xr] - row[xl]) : 0.0f;
       oy[x] = h > 1 ? dy_scale * (down[x] - up[x]) : 0.0f;
+    };
+    at(0);
+    // The interior without the clamps, which lets the compiler vectorise it.
+    if (h > 1) {
+      for (int x = 1; x < w - 1; ++x) {
+        ox[x] = 0.5f * (row[x + 1] - row[x - 1]);
+        oy[x] = dy_scale * (down[x] - up[x]);
+      }
+    } else {
+      for (int x = 1; x < w - 1; ++x) {
+        ox[x] = 0.5f * (row[x + 1] - row[x - 1]);
+        oy[x] = 0.0f;
+      }
     }
+    if (w > 1) at(w - 1);
   }
 }
 

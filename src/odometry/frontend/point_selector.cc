@@ -12,10 +12,11 @@
 namespace pdlvo {
 namespace {
 
-// The median gradient magnitude of every block (block_size x block_size),
-// over the pixels whose gradient reads only valid pixels of `mask` (empty:
-// all valid), so that what is masked does not move the threshold.
-cv::Mat1f BlockMedians(const ImageF& magnitude, const cv::Mat& mask, int block_size) {
+// The median gradient magnitude of every block (block_size x block_size)
+// that `wanted` marks (elsewhere 0), over the pixels whose gradient reads
+// only valid pixels of `mask` (empty: all valid), so that what is masked does
+// not move the threshold.
+cv::Mat1f BlockMedians(const ImageF& magnitude, const cv::Mat& mask, int block_size, const cv::Mat1b& wanted) {
   const auto usable = [&mask](int y, int x) {
     if (mask.empty()) return true;
     const int y0 = std::max(0, y - 1), y1 = std::min(mask.rows - 1, y + 1);
@@ -24,10 +25,11 @@ cv::Mat1f BlockMedians(const ImageF& magnitude, const cv::Mat& mask, int block_s
            mask.at<uint8_t>(y, x0) != 0 && mask.at<uint8_t>(y, x1) != 0;
   };
   const int bw = (magnitude.cols + block_size - 1) / block_size, bh = (magnitude.rows + block_size - 1) / block_size;
-  cv::Mat1f medians(bh, bw);
+  cv::Mat1f medians(bh, bw, 0.0f);
   std::vector<float> values, scratch;
   for (int by = 0; by < bh; ++by) {
     for (int bx = 0; bx < bw; ++bx) {
+      if (!wanted(by, bx)) continue;
       // Filled by index into a block-sized buffer: a push_back per pixel cost
       // as much as the median itself.
       values.resize(static_cast<std::size_t>(block_size) * block_size);
@@ -102,7 +104,18 @@ std::vector<Candidate> FindCandidates(const ImageF& image, const cv::Mat& mask,
     norm = norm.sqrt();
     Eigen::Map<Eigen::ArrayXf>(magnitude.ptr<float>(y), image.cols) = norm.cast<float>();
   }
-  const cv::Mat1f medians = BlockMedians(magnitude, mask, options.block_size);
+  // Only the blocks a projection falls in need their median (the sky, the
+  // car's own body and wherever the LiDAR does not reach need none).
+  const int b = options.border_px;
+  const auto inside = [&](const LidarProjection& p) {
+    const double u = p.pixel.x(), v = p.pixel.y();
+    return !(u < b || v < b || u > image.cols - 1 - b || v > image.rows - 1 - b);
+  };
+  const int bs = options.block_size;
+  cv::Mat1b wanted((image.rows + bs - 1) / bs, (image.cols + bs - 1) / bs, uint8_t{0});
+  for (const LidarProjection& p : projections)
+    if (inside(p)) wanted(static_cast<int>(p.pixel.y()) / bs, static_cast<int>(p.pixel.x()) / bs) = 1;
+  const cv::Mat1f medians = BlockMedians(magnitude, mask, bs, wanted);
   const ImageSampler sample_gradient(magnitude);
 
   // Buckets of projections for the neighbourhood test, whose radius grows
@@ -114,11 +127,10 @@ std::vector<Candidate> FindCandidates(const ImageF& image, const cv::Mat& mask,
   const PixelBuckets buckets(image.cols, image.rows, cell, static_cast<int>(projections.size()),
                              [&projections](int k) { return projections[k].pixel; });
   const int gw = buckets.grid_width(), gh = buckets.grid_height();
-  const int b = options.border_px;
   for (int k = 0; k < static_cast<int>(projections.size()); ++k) {
     const LidarProjection& p = projections[k];
+    if (!inside(p)) continue;
     const double u = p.pixel.x(), v = p.pixel.y();
-    if (u < b || v < b || u > image.cols - 1 - b || v > image.rows - 1 - b) continue;
     const double g = sample_gradient(u, v);
     const double threshold = medians(static_cast<int>(v) / options.block_size, static_cast<int>(u) / options.block_size) +
                              options.gradient_offset;
