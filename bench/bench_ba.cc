@@ -103,6 +103,12 @@ void RunWindowSolve(benchmark::State& state, const WindowBAOptions& options) {
 
 // The window solve the odometry runs at every keyframe (OdometryOptions).
 void BM_WindowSolveAsInOdometry(benchmark::State& state) { RunWindowSolve(state, OdometryOptions().ba); }
+// The same with the patterns shifted unchanged: what warping them costs.
+void BM_WindowSolveAsInOdometryUnwarped(benchmark::State& state) {
+  WindowBAOptions options = OdometryOptions().ba;
+  options.pattern_warp = "none";
+  RunWindowSolve(state, options);
+}
 
 // The standalone defaults (pdlvo_ba): coarse to fine over 3 levels, for
 // starts far from the solution.
@@ -131,6 +137,7 @@ void BM_Marginalize(benchmark::State& state) {
 
 // Each iteration needs a solved window first (untimed, about a second).
 BENCHMARK(BM_WindowSolveAsInOdometry)->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK(BM_WindowSolveAsInOdometryUnwarped)->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK(BM_WindowSolveStandaloneDefaults)->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK(BM_WindowSolveFinestLevel)->Unit(benchmark::kMillisecond)->Iterations(5)->Args({10, 2})->Args({5, 2})->Args({10, 1})->Args({6, 1});
 BENCHMARK(BM_Marginalize)->Unit(benchmark::kMillisecond)->Iterations(5);

@@ -33,6 +33,8 @@ WindowBA::WindowBA(const Rig& rig, const WindowBAOptions& options)
   selection_.outlier_rms = options.outlier_rms;
   selection_.saturation = options.saturation;
   selection_.brightness = ParseBrightnessMode(options.brightness);
+  CHECK(options.pattern_warp == "none" || options.pattern_warp == "all")
+      << "ba pattern_warp must be none or all, not " << options.pattern_warp;
   if (options.first_estimate_jacobians && !options.analytic)
     throw InputError("first-estimate Jacobians need analytic derivatives (ba.analytic: true)");
 }
@@ -92,6 +94,7 @@ std::vector<PhotometricBlock<kN>> WindowBA::Select(const std::vector<std::vector
   for (const WindowKeyframe& k : keyframes_) most += k.points.size() * (n - 1);
   std::vector<PhotometricBlock<kN>> blocks;
   blocks.reserve(most);
+  const bool warp = options_.pattern_warp == "all";
   for (int s = 0; s < n; ++s) {
     for (int i = 0; i < static_cast<int>(keyframes_[s].points.size()); ++i) {
       const DepthPoint& dp = keyframes_[s].points[i];
@@ -102,7 +105,7 @@ std::vector<PhotometricBlock<kN>> WindowBA::Select(const std::vector<std::vector
       for (int l = 0; l < n; ++l) {
         if (l == s || !views[l][j].available) continue;
         if (touching >= 0 && s != touching && l != touching) continue;
-        AddCandidate(host, views[s][j], views[l][j], T_w_b[l].inverse() * T_w_b[s], false, options_.saturation, s, l,
+        AddCandidate(host, views[s][j], views[l][j], T_w_b[l].inverse() * T_w_b[s], warp, options_.saturation, s, l,
                      pair_index(s, l, j), i, &blocks);
       }
     }

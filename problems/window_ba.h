@@ -61,6 +61,12 @@ struct WindowBAOptions {
   // "estimated": (a, b) per (host, target, camera) from the blocks, starting
   // from the previous estimate; "fixed": (1, 0), the ablation.
   std::string brightness = "estimated";
+  // "all": each block's pattern is warped into the target keyframe by the
+  // local map of the host patch at its depth (PatternWarp), so that a patch
+  // that grows as the rig moves towards it is compared with what it became;
+  // "none": the pattern's pixels shifted unchanged (DSO). Measured
+  // (docs/measurements.md): full-size campus_day 1.77 -> 1.21 cm ATE.
+  std::string pattern_warp = "all";
   // First-estimate Jacobians: the keyframes the marginalisation prior ties
   // take the geometric part of their photometric Jacobians at the prior's
   // linearisation point x0, and the prior's Jacobian stays J0 (BAResidual,

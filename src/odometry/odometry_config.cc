@@ -78,6 +78,9 @@ void ReadBA(StrictYamlMap& map, WindowBAOptions* o) {
       map.GetDoubleInRange("relative_eigenvalue_threshold", o->relative_eigenvalue_threshold, 0.0, 1.0);
   o->marginalize_min_overlap = map.GetDoubleInRange("marginalize_min_overlap", o->marginalize_min_overlap, 0.0, 1.0);
   o->brightness = ReadBrightnessMode(map, o->brightness);
+  o->pattern_warp = map.GetString("pattern_warp", o->pattern_warp);
+  if (o->pattern_warp != "none" && o->pattern_warp != "all")
+    map.Fail("pattern_warp", "is '" + o->pattern_warp + "', not none or all");
   o->analytic = map.GetBool("analytic", o->analytic);
   o->square_root_batch = map.GetBool("square_root_batch", o->square_root_batch);
   o->first_estimate_jacobians = map.GetBool("first_estimate_jacobians", o->first_estimate_jacobians);
@@ -180,6 +183,7 @@ void WriteBA(const WindowBAOptions& o, YAML::Emitter& out) {
   Put(out, "relative_eigenvalue_threshold", o.relative_eigenvalue_threshold);
   Put(out, "marginalize_min_overlap", o.marginalize_min_overlap);
   PutString(out, "brightness", o.brightness);
+  PutString(out, "pattern_warp", o.pattern_warp);
   PutBool(out, "analytic", o.analytic);
   PutBool(out, "square_root_batch", o.square_root_batch);
   PutBool(out, "first_estimate_jacobians", o.first_estimate_jacobians);

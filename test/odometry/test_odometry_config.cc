@@ -40,7 +40,7 @@ YAML::Node Changed(const std::string& key, const YAML::Node& value) {
   if (text == "true" || text == "false") return YAML::Node(text == "true" ? "false" : "true");
   if (key == "loss") return YAML::Node("cauchy");
   if (key == "pattern_size") return YAML::Node(1);
-  if (key == "pattern_warp") return YAML::Node("all");
+  if (key == "pattern_warp") return YAML::Node(text == "all" ? "none" : "all");
   if (key == "brightness") return YAML::Node("fixed");
   int integer = 0;
   if (YAML::convert<int>::decode(value, integer)) return YAML::Node(integer + 1);
@@ -156,6 +156,7 @@ TEST(OdometryConfig, ErrorsNameTheFileAndTheKey) {
       {"tracking:\n  min_inlier_fraction: 1.5\n", "'min_inlier_fraction'"},
       {"tracking:\n  pattern_size: 4\n", "'pattern_size'"},
       {"tracking:\n  pattern_warp: affine\n", "'pattern_warp'"},
+      {"ba:\n  pattern_warp: cross_view\n", "'pattern_warp'"},  // BA has no cross-view blocks
       {"tracking:\n  function_tolerance: 2\n", "'function_tolerance'"},
       {"tracking:\n  single_selection_below: -1\n", "'single_selection_below'"},
       {"tracking:\n  loss: hubr\n", "'loss'"},

@@ -90,6 +90,27 @@ TEST(WindowBA, ConvergesFromNoiseAndKeepsTheGauge) {
   EXPECT_GT(stats.pair_residuals.size(), 10u);
 }
 
+// Keyframes 2 frames (about 0.6 m) apart: the patches around points seen
+// ahead grow from one to the next. Warping the pattern by that growth, as the
+// default does, ends at least as close to the truth as shifting it unchanged.
+TEST(WindowBA, WarpedPatternsEndAsCloseAsUnwarpedOnes) {
+  const Window& w = TheWindow();
+  double after[2], rot[2];
+  const char* warps[2] = {"all", "none"};
+  for (int i = 0; i < 2; ++i) {
+    WindowBAOptions options;
+    options.pattern_warp = warps[i];
+    WindowBA ba = w.Make(0.3, 0.03, 5, options);
+    ba.Optimize();
+    after[i] = Worst(ba, *w.reader, &rot[i]);
+    std::printf("pattern_warp %s: worst error %.4f m %.4f deg\n", warps[i], after[i], rot[i]);
+  }
+  EXPECT_LT(after[0], 0.01);
+  EXPECT_LT(rot[0], 0.05);
+  EXPECT_LT(after[0], 1.1 * after[1] + 0.001);
+  EXPECT_LT(rot[0], 1.1 * rot[1] + 0.005);
+}
+
 // One square-root batch per keyframe pair gives Ceres the system of one block
 // per observation: the same iterations and the same poses up to rounding.
 TEST(WindowBA, SquareRootBatchesSolveLikeOneBlockPerObservation) {
