@@ -6,7 +6,10 @@
 // measures a recorded pdlvo sequence instead (e.g. a converted PandaSet).
 #include <benchmark/benchmark.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <exception>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -89,7 +92,13 @@ int main(int argc, char** argv) {
     if (std::strncmp(argv[i], "--sequence=", 11) == 0) {
       sequence = argv[i] + 11;
     } else if (std::strncmp(argv[i], "--frame=", 8) == 0) {
-      frame = std::atoi(argv[i] + 8);
+      char* end = nullptr;
+      const long value = std::strtol(argv[i] + 8, &end, 10);
+      if (end == argv[i] + 8 || *end != '\0' || value < 0 || value > 1000000) {
+        std::fprintf(stderr, "pdlvo_bench_keyframe: error: --frame must be a frame number, not '%s'\n", argv[i] + 8);
+        return 1;
+      }
+      frame = static_cast<int>(value);
     } else {
       rest.push_back(argv[i]);
     }
@@ -97,7 +106,13 @@ int main(int argc, char** argv) {
   int rest_argc = static_cast<int>(rest.size());
   benchmark::Initialize(&rest_argc, rest.data());
   if (benchmark::ReportUnrecognizedArguments(rest_argc, rest.data())) return 1;
-  const pdlvo::Setup setup = pdlvo::MakeSetup(sequence, frame);
+  pdlvo::Setup setup;
+  try {
+    setup = pdlvo::MakeSetup(sequence, frame);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pdlvo_bench_keyframe: error: %s\n", e.what());
+    return 1;
+  }
   const auto add = [&setup](const char* name, void (*run)(benchmark::State&, const pdlvo::Setup&)) {
     benchmark::RegisterBenchmark(name, [&setup, run](benchmark::State& state) { run(state, setup); })
         ->Unit(benchmark::kMillisecond);
