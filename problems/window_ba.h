@@ -64,8 +64,7 @@ struct WindowBAOptions {
   // "all": each block's pattern is warped into the target keyframe by the
   // local map of the host patch at its depth (PatternWarp), so that a patch
   // that grows as the rig moves towards it is compared with what it became;
-  // "none": the pattern's pixels shifted unchanged (DSO). Measured
-  // (docs/measurements.md): full-size campus_day 1.77 -> 1.21 cm ATE.
+  // "none": the pattern's pixels shifted unchanged, as DSO does.
   std::string pattern_warp = "all";
   // First-estimate Jacobians: the keyframes the marginalisation prior ties
   // take the geometric part of their photometric Jacobians at the prior's

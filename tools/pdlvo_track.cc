@@ -10,6 +10,7 @@
 #include "common/yaml_util.h"
 #include "dataset_flags.h"
 #include "factors/loss_factory.h"
+#include "geometry/trajectory.h"
 #include "lidar/lidar_deskew.h"
 #include "odometry/frontend/lidar_projection.h"
 #include "odometry/frontend/point_selector.h"
@@ -47,20 +48,13 @@ Eigen::Isometry3d GroundTruthMotion(const pdlvo::Dataset& reader, int keyframe, 
   return gt[frame].T_w_b.inverse() * gt[keyframe].T_w_b;
 }
 
-// The body's twist ([v; w] per second, body frame) from T_w_b at `from` to
-// T_w_b at `to`; zero when the times do not increase.
-pdlvo::Vector6d TwistBetween(const pdlvo::StampedPose& from, const pdlvo::StampedPose& to) {
-  if (!(to.t > from.t)) return pdlvo::Vector6d::Zero();
-  return pdlvo::SE3Log(from.T_w_b.inverse() * to.T_w_b) / (to.t - from.t);
-}
-
 // The twist of frame `index` from the ground truth: over the step before it
 // (after it, for the first frame).
 pdlvo::Vector6d GroundTruthTwist(const pdlvo::Dataset& reader, int index) {
   GroundTruthMotion(reader, index, index);  // checks that the pose exists
   const auto& gt = *reader.ground_truth();
   if (gt.size() < 2) return pdlvo::Vector6d::Zero();
-  return index > 0 ? TwistBetween(gt[index - 1], gt[index]) : TwistBetween(gt[0], gt[1]);
+  return index > 0 ? pdlvo::TwistBetween(gt[index - 1], gt[index]) : pdlvo::TwistBetween(gt[0], gt[1]);
 }
 
 }  // namespace
@@ -117,7 +111,7 @@ int main(int argc, char** argv) {
     pdlvo::Vector6d twist_keyframe = pdlvo::Vector6d::Zero(), twist_frame = pdlvo::Vector6d::Zero();
     if (FLAGS_twist == "init") {
       // init = T_cur_kf: the body moved by init^-1 between the two frames.
-      twist_keyframe = twist_frame = TwistBetween({keyframe.timestamp, Eigen::Isometry3d::Identity()},
+      twist_keyframe = twist_frame = pdlvo::TwistBetween({keyframe.timestamp, Eigen::Isometry3d::Identity()},
                                                   {frame.timestamp, init.inverse()});
     } else if (FLAGS_twist == "gt") {
       twist_keyframe = GroundTruthTwist(reader, FLAGS_keyframe);

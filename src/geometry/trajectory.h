@@ -4,6 +4,8 @@
 
 #include <Eigen/Geometry>
 
+#include "geometry/se3.h"
+
 namespace pdlvo {
 
 struct StampedPose {
@@ -21,6 +23,14 @@ inline double PathLength(const Trajectory& trajectory) {
                trajectory[i - 1].T_w_b.translation()).norm();
   }
   return length;
+}
+
+// The body's twist ([v; w] per second, body frame) that takes it from `from`
+// to `to`: T_w_b(to) = T_w_b(from) Exp(dt twist). Zero unless time increases.
+inline Vector6d TwistBetween(const StampedPose& from, const StampedPose& to) {
+  const double dt = to.t - from.t;
+  if (!(dt > 0.0)) return Vector6d::Zero();
+  return SE3Log(from.T_w_b.inverse() * to.T_w_b) / dt;
 }
 
 }  // namespace pdlvo

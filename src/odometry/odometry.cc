@@ -36,10 +36,7 @@ Odometry::Odometry(const Rig& rig, const OdometryOptions& options)
 
 Vector6d Odometry::MotionTo(const StampedPose& now) const {
   if (recent_poses_.empty()) return Vector6d::Zero();
-  const StampedPose& then = recent_poses_.front();
-  const double dt = now.t - then.t;
-  if (!(dt > 0.0)) return Vector6d::Zero();
-  return SE3Log(then.T_w_b.inverse() * now.T_w_b) / dt;
+  return TwistBetween(recent_poses_.front(), now);
 }
 
 bool Odometry::MotionShapesKeyframes(const Frame& frame) const {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "geometry/trajectory.h"
 #include "testing/random_pose.h"
 
 namespace pdlvo {
@@ -171,6 +172,19 @@ TEST(Pose, ArrayRoundTripInStorageOrder) {
   double y[7];
   PoseToArray(T, y);
   for (int i = 0; i < 7; ++i) EXPECT_NEAR(x[i], y[i], 1e-15);
+}
+
+// The twist between two stamped poses moves the first onto the second in the
+// time between them, in the body frame; without time passing there is none.
+TEST(SE3, TwistBetweenStampedPosesMovesOneOntoTheOther) {
+  const Eigen::Isometry3d T_w_a = MakeIsometry(SO3ExpQuaternion(Eigen::Vector3d(0.1, -0.3, 0.7)),
+                                               Eigen::Vector3d(1.0, 2.0, -0.5));
+  Vector6d xi;
+  xi << 1.5, -0.2, 0.1, 0.05, -0.4, 0.3;
+  const StampedPose a{10.0, T_w_a}, b{10.25, T_w_a * SE3Exp(0.25 * xi)};
+  EXPECT_LT((TwistBetween(a, b) - xi).norm(), 1e-12);
+  EXPECT_EQ(TwistBetween(b, a), Vector6d::Zero());
+  EXPECT_EQ(TwistBetween(a, a), Vector6d::Zero());
 }
 
 }  // namespace

@@ -401,22 +401,14 @@ TEST(WindowBA, MarginalisingWithFirstEstimatesLeavesTheSchurComplement) {
   Eigen::MatrixXd H;
   Eigen::VectorXd g;
   ba.Linearize(&H, &g);
-  const int leaving = 1, n = static_cast<int>(ba.keyframes().size());
-  std::vector<int> kept;
-  for (int k = 0; k < n; ++k)
-    if (k != leaving) kept.push_back(k);
-  const int r = 6 * static_cast<int>(kept.size());
-  Eigen::MatrixXd Hrr(r, r), Hrm(r, 6);
-  Eigen::VectorXd gr(r);
-  for (int a = 0; a < static_cast<int>(kept.size()); ++a) {
-    gr.segment<6>(6 * a) = g.segment<6>(6 * kept[a]);
-    Hrm.middleRows<6>(6 * a) = H.block<6, 6>(6 * kept[a], 6 * leaving);
-    for (int b = 0; b < static_cast<int>(kept.size()); ++b)
-      Hrr.block<6, 6>(6 * a, 6 * b) = H.block<6, 6>(6 * kept[a], 6 * kept[b]);
-  }
-  const Eigen::Matrix<double, 6, 6> Hmm_inv = H.block<6, 6>(6 * leaving, 6 * leaving).inverse();
-  const Eigen::MatrixXd H_star = Hrr - Hrm * Hmm_inv * Hrm.transpose();
-  const Eigen::VectorXd g_star = gr - Hrm * Hmm_inv * g.segment<6>(6 * leaving);
+  // The Schur complement on the tangent rows of the kept keyframes (r) and
+  // the leaving one (m), taken with Eigen's indexed views.
+  const int leaving = 1;
+  std::vector<int> r, m;
+  for (int row = 0; row < H.rows(); ++row) (row / 6 == leaving ? m : r).push_back(row);
+  const Eigen::MatrixXd Hmm_inv = H(m, m).inverse();
+  const Eigen::MatrixXd H_star = H(r, r) - H(r, m) * Hmm_inv * H(m, r);
+  const Eigen::VectorXd g_star = g(r) - H(r, m) * Hmm_inv * g(m);
 
   ba.Marginalize(ba.keyframes()[leaving].id);
   Eigen::MatrixXd H_after;
