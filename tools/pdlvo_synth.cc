@@ -24,6 +24,9 @@ DEFINE_string(camera_time_offsets_ms, "",
               "Trigger time of each camera relative to the frame time, in ms, comma-separated, one per rig camera\n"
               "(e.g. -10,-30,-50,-70,-90, as cameras fired while a LiDAR sweeps past them). Each camera's image is\n"
               "rendered at its own time and rig.yaml records the offsets (time_offset_s). Default: the rig's.");
+DEFINE_string(image_format, "png",
+              "Images of the pdlvo layout: 'png' (compressed) or 'pgm' (raw 8-bit, about 1.7x the disk space of\n"
+              "PNG for noisy renders, read without decoding: a 616x808 image in about 0.3 ms against 4-5 ms).");
 DEFINE_string(format, "pdlvo", "Output layout: 'pdlvo' (docs/design.md 5) or 'nclt' (the NCLT dataset layout, session =\n"
                                "scenario name; see src/synthetic/nclt_writer.h for its conventions).");
 
@@ -31,7 +34,7 @@ int main(int argc, char** argv) {
   pdlvo::tools::ParseFlags(
       &argc, &argv,
       "pdlvo_synth --scenario=data/scenarios/NAME.yaml --out=DIR [--frames=N] [--seed=S] [--scale=F] [--write_depth]\n"
-      "            [--format=pdlvo|nclt] [--camera_time_offsets_ms=O1,O2,...]\n"
+      "            [--format=pdlvo|nclt] [--image_format=png|pgm] [--camera_time_offsets_ms=O1,O2,...]\n"
       "Renders a synthetic sequence in the pdlvo format: images of every rig camera, LiDAR sweeps,\n"
       "groundtruth.tum (T_w_body, w = body frame of the first frame) and meta.yaml. Same seed and flags\n"
       "give identical files. Progress goes to stderr.",
@@ -61,9 +64,11 @@ int main(int argc, char** argv) {
       if (!FLAGS_camera_time_offsets_ms.empty())
         throw pdlvo::InputError("--camera_time_offsets_ms: the nclt layout has no per-camera capture times");
       options.format = pdlvo::synthetic::SynthesisOptions::Format::kNclt;
+      if (FLAGS_image_format != "png") throw pdlvo::InputError("--image_format: the nclt layout has its own images");
     } else if (FLAGS_format != "pdlvo") {
       throw pdlvo::InputError("--format must be pdlvo or nclt, not '" + FLAGS_format + "'");
     }
+    options.image_format = pdlvo::ParseImageFormat(FLAGS_image_format, "--image_format");
     options.frames = FLAGS_frames;
     options.scale = FLAGS_scale;
     options.write_depth = FLAGS_write_depth;

@@ -38,7 +38,7 @@ ImageF ToFloat(const cv::Mat1b& image) {
   return out;
 }
 
-void WriteGrayPng(const ImageF& image, const std::string& path) {
+void WriteGrayImage(const ImageF& image, const std::string& path) {
   bool ok = false;
   try {
     ok = cv::imwrite(path, ToGray8(image));

@@ -17,8 +17,10 @@ ImageF ReadGrayImage(const std::string& path);
 cv::Mat1b ToGray8(const ImageF& image);
 ImageF ToFloat(const cv::Mat1b& image);
 
-// Writes an 8-bit PNG (rounded and saturated); raises InputError on failure.
-void WriteGrayPng(const ImageF& image, const std::string& path);
+// Writes an 8-bit image (rounded and saturated) in the lossless format the
+// path's extension names (.png, or .pgm: binary, decoded with no
+// decompression); raises InputError on failure.
+void WriteGrayImage(const ImageF& image, const std::string& path);
 
 // Central-difference gradients (one-sided at the border), in intensity units
 // per pixel.

@@ -86,19 +86,17 @@ SequenceReader::SequenceReader(const std::string& dir) : dir_(dir) {
   stamps_ = ReadFramesCsv((fs::path(dir) / "frames.csv").string());
   const std::string gt = (fs::path(dir) / "groundtruth.tum").string();
   if (fs::exists(gt)) ground_truth_ = ReadTumTrajectory(gt);
-  // Each camera's images are all PNG or all JPEG: the first frame that has
-  // one tells which (PNG where neither is found, so a fault names the PNG).
+  // Each camera's images are all of one format: the first frame that has an
+  // image tells which (PNG where none is found, so a fault names the PNG).
   for (int c = 0; c < rig_.num_cameras(); ++c) {
-    std::string extension = ".png";
+    std::string extension;
     for (const FrameStamp& stamp : stamps_) {
       const fs::path stem = fs::path(dir) / ("cam" + std::to_string(c)) / SixDigits(stamp.index);
-      if (fs::exists(stem.string() + ".png")) break;
-      if (fs::exists(stem.string() + ".jpg")) {
-        extension = ".jpg";
-        break;
-      }
+      for (const char* candidate : {".png", ".jpg", ".pgm"})
+        if (extension.empty() && fs::exists(stem.string() + candidate)) extension = candidate;
+      if (!extension.empty()) break;
     }
-    image_extension_.push_back(extension);
+    image_extension_.push_back(extension.empty() ? ".png" : extension);
   }
   for (const RigCamera& camera : rig_.cameras) {
     undistortion_.push_back(camera.distortion
@@ -140,7 +138,14 @@ Frame SequenceReader::ReadFrameTolerant(int i) const {
   return frame;
 }
 
-SequenceWriter::SequenceWriter(const std::string& dir, const Rig& rig) : dir_(dir), rig_(rig) {
+ImageFormat ParseImageFormat(const std::string& name, const std::string& what) {
+  if (name == "png") return ImageFormat::kPng;
+  if (name == "pgm") return ImageFormat::kPgm;
+  throw InputError(what + ": the image format must be png or pgm, not '" + name + "'");
+}
+
+SequenceWriter::SequenceWriter(const std::string& dir, const Rig& rig, ImageFormat format)
+    : dir_(dir), rig_(rig), image_extension_(format == ImageFormat::kPgm ? ".pgm" : ".png") {
   std::error_code error;
   fs::create_directories(dir, error);
   if (error) throw FileError(dir, "cannot create folder: " + error.message());
@@ -162,9 +167,9 @@ void SequenceWriter::WriteFrame(const Frame& frame) {
                               " images for " + std::to_string(rig_.num_cameras()) + " cameras");
   for (int c = 0; c < rig_.num_cameras(); ++c) {
     const std::string path =
-        (fs::path(dir_) / ("cam" + std::to_string(c)) / (SixDigits(frame.index) + ".png")).string();
+        (fs::path(dir_) / ("cam" + std::to_string(c)) / (SixDigits(frame.index) + image_extension_)).string();
     CheckImageSize(frame.images[c], rig_.cameras[c], path);
-    WriteGrayPng(frame.images[c], path);
+    WriteGrayImage(frame.images[c], path);
   }
   WritePcdScan(frame.scan, (fs::path(dir_) / "lidar" / (SixDigits(frame.index) + ".pcd")).string());
   char row[64];

@@ -1,7 +1,7 @@
 #pragma once
 // Reader and writer of the pdlvo sequence format (docs/design.md 5):
 //   <dir>/rig.yaml, <dir>/frames.csv (header "index,timestamp"),
-//   <dir>/cam<i>/<index:06d>.png (or .jpg), <dir>/lidar/<index:06d>.pcd,
+//   <dir>/cam<i>/<index:06d>.png (or .jpg, .pgm), <dir>/lidar/<index:06d>.pcd,
 //   optional <dir>/groundtruth.tum and <dir>/meta.yaml.
 #include <fstream>
 #include <optional>
@@ -47,16 +47,24 @@ class SequenceReader final : public Dataset {
   std::vector<FrameStamp> stamps_;
   std::optional<Trajectory> ground_truth_;
   std::vector<std::optional<UndistortionMap>> undistortion_;  // per camera, computed once
-  std::vector<std::string> image_extension_;                  // per camera: ".png" or ".jpg"
+  std::vector<std::string> image_extension_;                  // per camera: ".png", ".jpg" or ".pgm"
 };
+
+// How a writer stores its images, both lossless 8-bit: PNG, compressed (a
+// noisy 616x808 image to about 60%), or PGM, raw bytes that read without
+// decoding (about 0.3 ms against 4-5 ms for that PNG).
+enum class ImageFormat { kPng, kPgm };
+
+// "png" or "pgm"; raises InputError naming `what` otherwise.
+ImageFormat ParseImageFormat(const std::string& name, const std::string& what);
 
 class SequenceWriter {
  public:
   // Creates the folder (and parents) and writes rig.yaml and the frames.csv
   // header. Frames are appended, frames.csv flushed row by row.
-  SequenceWriter(const std::string& dir, const Rig& rig);
+  SequenceWriter(const std::string& dir, const Rig& rig, ImageFormat format = ImageFormat::kPng);
 
-  // Writes the frame's images (8-bit PNG) and scan, then its frames.csv row.
+  // Writes the frame's images (8-bit, in the writer's format) and scan, then its frames.csv row.
   // Indices and timestamps must increase; image sizes must match the rig.
   void WriteFrame(const Frame& frame);
 
@@ -65,6 +73,7 @@ class SequenceWriter {
  private:
   std::string dir_;
   Rig rig_;
+  std::string image_extension_;
   std::ofstream frames_csv_;
   std::optional<FrameStamp> last_;
 };

@@ -77,7 +77,7 @@ void SynthesizeSequence(const Scenario& scenario, const std::string& out_dir, co
   if (nclt) {
     nclt_writer = std::make_unique<NcltWriter>(out_dir, rig, scenario.name);
   } else {
-    writer = std::make_unique<SequenceWriter>(out_dir, rig);
+    writer = std::make_unique<SequenceWriter>(out_dir, rig, options.image_format);
     ground_truth = std::make_unique<TumTrajectoryWriter>((fs::path(out_dir) / "groundtruth.tum").string());
   }
   WriteMeta(scenario, options, frames, (fs::path(out_dir) / "meta.yaml").string());

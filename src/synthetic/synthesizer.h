@@ -7,6 +7,7 @@
 #include <string>
 
 #include "camera/rig.h"
+#include "io/sequence.h"
 #include "synthetic/scenario.h"
 
 namespace pdlvo::synthetic {
@@ -17,6 +18,7 @@ struct SynthesisOptions {
   int frames = -1;      // < 0: the scenario's
   double scale = 1.0;   // shrinks images and intrinsics
   bool write_depth = false;
+  ImageFormat image_format = ImageFormat::kPng;  // of the pdlvo layout's images
   int num_threads = 2;
   std::function<void(int done, int total)> progress;  // optional
 };

@@ -161,7 +161,7 @@ TEST(Image, GradientsOfALinearImage) {
 TEST(Image, PngRoundTripAndColourToGray) {
   testing::TempDir dir;
   const ImageF img = MakeImage(16, 8, [](double u, double v) { return 10 * u + v - 3.4; });
-  WriteGrayPng(img, dir.File("a.png"));
+  WriteGrayImage(img, dir.File("a.png"));
   const ImageF back = ReadGrayImage(dir.File("a.png"));
   ASSERT_EQ(back.cols, 16);
   EXPECT_EQ(back(0, 0), 0.0f);               // saturated at 0
@@ -186,7 +186,7 @@ TEST(Image, BadImageFilesRaiseErrorsNamingTheFile) {
   EXPECT_NE(message_of(dir.File("garbage.png")).find("garbage.png: cannot decode"), std::string::npos);
   // A truncated PNG: the first 60 bytes of a valid one.
   const ImageF img = MakeImage(64, 64, [](double u, double v) { return u + v; });
-  WriteGrayPng(img, dir.File("full.png"));
+  WriteGrayImage(img, dir.File("full.png"));
   std::ifstream in(dir.File("full.png"), std::ios::binary);
   std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   dir.Write("truncated.png", bytes.substr(0, 60));

@@ -95,6 +95,32 @@ TEST(Sequence, WriteReadRoundTrip) {
   }
 }
 
+TEST(Sequence, PgmImagesRoundTripAndAreFoundByTheReader) {
+  testing::TempDir dir;
+  std::mt19937 rng(5), rng_copy(5);
+  const std::string seq = dir.File("seq");
+  {
+    SequenceWriter writer(seq, TwoCameraRig(), ImageFormat::kPgm);
+    for (int i = 0; i < 2; ++i) writer.WriteFrame(MakeFrame(rng, TwoCameraRig(), i, 10.0 + 0.1 * i));
+  }
+  EXPECT_TRUE(fs::exists(seq + "/cam1/000001.pgm"));
+  EXPECT_FALSE(fs::exists(seq + "/cam1/000001.png"));
+  const SequenceReader reader(seq);
+  EXPECT_EQ(reader.ImagePath(1, 1), seq + "/cam1/000001.pgm");
+  for (int i = 0; i < 2; ++i) {
+    const Frame expected = MakeFrame(rng_copy, TwoCameraRig(), i, 10.0 + 0.1 * i);
+    const Frame frame = reader.ReadFrame(i);
+    for (int c = 0; c < 2; ++c) EXPECT_EQ(cv::norm(frame.images[c], expected.images[c], cv::NORM_INF), 0.0);
+  }
+}
+
+TEST(Sequence, ImageFormatNamesAreCheckedWithTheFlagNamed) {
+  EXPECT_EQ(ParseImageFormat("png", "--image_format"), ImageFormat::kPng);
+  EXPECT_EQ(ParseImageFormat("pgm", "--image_format"), ImageFormat::kPgm);
+  EXPECT_EQ(ErrorOf([] { ParseImageFormat("tiff", "--image_format"); }),
+            "--image_format: the image format must be png or pgm, not 'tiff'");
+}
+
 TEST(Sequence, ReadsGroundTruthWhenPresent) {
   testing::TempDir dir;
   std::mt19937 rng(2);
@@ -176,11 +202,11 @@ TEST(Sequence, BadInputRaisesErrorsNamingTheFileAndTheFault) {
   }
   std::ofstream(seq + "/lidar/000002.pcd") << "not a pcd at all\n";
   std::mt19937 rng2(4);
-  WriteGrayPng(MakeFrame(rng2, TwoCameraRig(), 2, 0).images[0], seq + "/cam0/000002.png");
+  WriteGrayImage(MakeFrame(rng2, TwoCameraRig(), 2, 0).images[0], seq + "/cam0/000002.png");
   EXPECT_NE(ErrorOf([&] { reader.ReadFrame(2); }).find("lidar/000002.pcd"), std::string::npos);
 
   // An image whose size does not match the rig.
-  WriteGrayPng(ImageF(10, 12, 0.0f), seq + "/cam0/000001.png");
+  WriteGrayImage(ImageF(10, 12, 0.0f), seq + "/cam0/000001.png");
   EXPECT_NE(ErrorOf([&] { reader.ReadFrame(1); }).find("cam0/000001.png: image is 12x10 but rig camera 'cam0' is 32x24"),
             std::string::npos);
   EXPECT_THROW(reader.ReadFrame(3), InputError);

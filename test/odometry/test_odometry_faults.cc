@@ -74,7 +74,7 @@ TEST(OdometryFaults, MissingImagesAndScansCostOnlyThemselves) {
   for (int i = 14; i < 20; ++i) fs::remove(seq + "/lidar/0000" + std::to_string(i) + ".pcd");
   // A camera saturated white, and a scan of nothing but missing returns.
   const ImageF white = ReadGrayImage(seq + "/cam1/000022.png");
-  WriteGrayPng(ImageF(white.rows, white.cols, 255.0f), seq + "/cam1/000022.png");
+  WriteGrayImage(ImageF(white.rows, white.cols, 255.0f), seq + "/cam1/000022.png");
   {
     LidarScan nan_scan;
     nan_scan.points.resize(500);
