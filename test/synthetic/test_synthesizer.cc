@@ -107,6 +107,24 @@ TEST(Synthesizer, SameSeedGivesIdenticalFilesWhateverTheThreads) {
   EXPECT_GT(files, 20);
 }
 
+TEST(Synthesizer, PgmImagesHoldTheSameFramesAsPng) {
+  const Scenario scenario = Load("campus_day");
+  testing::TempDir dir;
+  SynthesisOptions options;
+  options.frames = 2;
+  options.scale = 0.25;
+  SynthesizeSequence(scenario, dir.File("png"), options);
+  options.image_format = ImageFormat::kPgm;
+  SynthesizeSequence(scenario, dir.File("pgm"), options);
+  const SequenceReader png(dir.File("png")), pgm(dir.File("pgm"));
+  EXPECT_EQ(fs::path(pgm.ImagePath(0, 0)).extension(), ".pgm");
+  for (int i = 0; i < 2; ++i) {
+    const Frame a = png.ReadFrame(i), b = pgm.ReadFrame(i);
+    ASSERT_EQ(a.images.size(), b.images.size());
+    for (std::size_t c = 0; c < a.images.size(); ++c) EXPECT_EQ(cv::norm(a.images[c], b.images[c], cv::NORM_INF), 0.0);
+  }
+}
+
 // A camera whose single pixel looks through sub-pixel position uv of `camera`.
 PinholeCamera PixelAt(const PinholeCamera& camera, const Eigen::Vector2d& uv) {
   PinholeCamera one = camera;
