@@ -61,6 +61,7 @@ std::string DefaultSequence(const std::string& out) {
   pdlvo::synthetic::SynthesisOptions options;
   options.frames = 60;
   options.scale = 0.5;
+  options.image_format = pdlvo::ImageFormat::kPgm;  // read without decoding: the run's time is the odometry's
   options.progress = [](int done, int total) {
     std::fprintf(stderr, "\r  rendering frame %d/%d", done, total);
     if (done == total) std::fprintf(stderr, "\n");
