@@ -63,6 +63,8 @@ struct TrackingResidual {
     obs.CheckTarget();
   }
 
+  void Prefetch(const PoseEvaluation* x) const { obs.PrefetchTarget(x[0].R * p_bk + x[0].t); }
+
   // Residuals, and their linearisation when `lin` is not null.
   void Evaluate(const PoseEvaluation* x, double* residuals, Linearization* lin) const {
     const Eigen::Matrix3d& R = x[0].R;
@@ -103,6 +105,10 @@ struct BAResidual {
     obs.CheckTarget();
     for (int i = 0; i < 2; ++i)
       if (first_estimates[i] != nullptr) first_estimate[i].emplace(first_estimates[i]);
+  }
+
+  void Prefetch(const PoseEvaluation* x) const {
+    obs.PrefetchTarget(x[1].R.transpose() * (x[0].R * p_bk + x[0].t - x[1].t));
   }
 
   void Evaluate(const PoseEvaluation* x, double* residuals, Linearization* lin) const {

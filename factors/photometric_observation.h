@@ -218,6 +218,15 @@ struct PhotometricObservation {
     return true;
   }
 
+  // Prefetches the target pixels the pattern will read for the point p_bf
+  // (ImageSampler::Prefetch; a warped pattern may reach a pixel further).
+  void PrefetchTarget(const Eigen::Vector3d& p_bf) const {
+    const Eigen::Vector3d p_cl = T_targetcam_body.linear() * p_bf + T_targetcam_body.translation();
+    if (p_cl.z() < kMinDepth) return;
+    const Eigen::Vector2d uv = target_camera.Project(p_cl);
+    target_image->Prefetch(uv.x(), uv.y(), warped ? 3 : 2);
+  }
+
   // B = d u' / d p_bf of the target projection at p_bf (no image involved).
   Eigen::Matrix<double, 2, 3> ProjectionJacobian(const Eigen::Vector3d& p_bf) const {
     const Eigen::Matrix3d& R_cl_b = T_targetcam_body.linear();

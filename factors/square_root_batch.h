@@ -26,8 +26,10 @@
 // must not change between calls.
 //
 // Member requirements: kNumResiduals, kNumPoses (7-parameter pose blocks on
-// the PoseManifold), Linearization (a PhotometricLinearization), and
-// Evaluate(const PoseEvaluation* x, double* residuals, Linearization* lin).
+// the PoseManifold), Linearization (a PhotometricLinearization),
+// Evaluate(const PoseEvaluation* x, double* residuals, Linearization* lin),
+// and Prefetch(const PoseEvaluation* x), which asks the cache for what
+// Evaluate at x will read.
 #include <ceres/cost_function.h>
 #include <ceres/loss_function.h>
 #include <glog/logging.h>
@@ -109,7 +111,14 @@ class SquareRootBatch final : public ceres::CostFunction {
     double c = 0.0;
     Eigen::Matrix<double, kN, 1> r;
     typename Member::Linearization lin;
-    for (const Member& m : members_) {
+    // The members' pixels lie anywhere in images that together outgrow the
+    // cache (a window of 6 keyframes x 5 cameras at 616x808 is 60 MB): each
+    // member asks for its pixels kPrefetchAhead members before it is
+    // evaluated, so that their loads overlap the members in between.
+    constexpr std::size_t kPrefetchAhead = 4;
+    for (std::size_t i = 0; i < members_.size(); ++i) {
+      if (i + kPrefetchAhead < members_.size()) members_[i + kPrefetchAhead].Prefetch(x);
+      const Member& m = members_[i];
       m.Evaluate(x, r.data(), &lin);
       // The corrected Jacobian is G~ D with G~ = sqrt(rho') (I - alpha r r^T / s) G:
       // its contribution D^T (G~^T G~) D needs only the 2 x 2 G~^T G~.

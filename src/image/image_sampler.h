@@ -95,6 +95,22 @@ class ImageSampler {
     return ceres::Jet<double, N>(value, du * u.v + dv * v.v);
   }
 
+  // Asks the cache for the pixels within `radius` (+1 for the interpolation)
+  // of (u, v), wherever that is, so that sampling there soon does not wait
+  // for memory. Changes nothing.
+  void Prefetch(double u, double v, int radius) const {
+    if (!(u >= 0.0 && v >= 0.0 && u < width_ && v < height_)) return;
+    const int x0 = std::max(static_cast<int>(u) - radius, 0);
+    const int x1 = std::min(static_cast<int>(u) + radius + 1, width_ - 1);
+    const int y0 = std::max(static_cast<int>(v) - radius, 0);
+    const int y1 = std::min(static_cast<int>(v) + radius + 1, height_ - 1);
+    for (int y = y0; y <= y1; ++y) {
+      const float* row = data_ + y * stride_;
+      __builtin_prefetch(row + x0);
+      __builtin_prefetch(row + x1);
+    }
+  }
+
  private:
   const float* data_ = nullptr;
   int stride_ = 0;
