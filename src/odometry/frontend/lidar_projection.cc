@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "odometry/frontend/pixel_buckets.h"
 
@@ -21,11 +22,12 @@ std::vector<std::vector<LidarProjection>> ProjectScan(const LidarScan& scan, con
                                                       const ProjectionOptions& options) {
   CHECK_EQ(static_cast<int>(T_cam_body.size()), rig.num_cameras());
   std::vector<std::vector<LidarProjection>> out(rig.num_cameras());
+  std::vector<LidarProjection> candidates;  // of one camera; its memory serves them all
   for (int c = 0; c < rig.num_cameras(); ++c) {
     const RigCamera& cam = rig.cameras[c];
     const PinholeCamera& K = cam.intrinsics;
     const Eigen::Isometry3d T_cam_lidar = T_cam_body[c] * rig.T_body_lidar;
-    std::vector<LidarProjection> candidates;
+    candidates.clear();
     for (std::size_t i = 0; i < scan.size(); ++i) {
       const auto& p = scan.points[i];
       if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
@@ -39,20 +41,38 @@ std::vector<std::vector<LidarProjection>> ProjectScan(const LidarScan& scan, con
         continue;
       candidates.push_back({uv, q.z(), static_cast<int>(i)});
     }
-    // Occlusion: nearest depth in a window, from a coarse grid of buckets.
+    // Occlusion: nearest depth within the radius, from a grid of buckets.
+    // The cells are at least kMinCellPx wide: a cell per pixel would make
+    // the grid (half a million cells for 616x808) cost more than the search.
+    constexpr int kMinCellPx = 8;
     const double r = options.occlusion_radius_px;
-    const int cell = std::max(1, static_cast<int>(std::ceil(r)));
+    const int cell = std::max(kMinCellPx, static_cast<int>(std::ceil(r)));
     const PixelBuckets buckets(K.width, K.height, cell, static_cast<int>(candidates.size()),
                                [&candidates](int k) { return candidates[k].pixel; });
     const int gw = buckets.grid_width(), gh = buckets.grid_height();
+    // The nearest depth in each cell: a cell whose nearest point is not in
+    // front of p hides nothing of it, and its points need no test (most
+    // cells, where p's neighbours lie on p's own surface).
+    std::vector<double> nearest(static_cast<std::size_t>(gw) * gh, std::numeric_limits<double>::infinity());
     for (const LidarProjection& p : candidates) {
-      const int bx = buckets.CellX(p.pixel.x()), by = buckets.CellY(p.pixel.y());
+      double& d = nearest[static_cast<std::size_t>(buckets.CellY(p.pixel.y())) * gw + buckets.CellX(p.pixel.x())];
+      d = std::min(d, p.depth);
+    }
+    out[c].reserve(candidates.size());
+    for (const LidarProjection& p : candidates) {
+      // The cells that overlap the square of half-width r around p.
+      const int x0 = std::max(0, buckets.CellX(std::max(0.0, p.pixel.x() - r)));
+      const int x1 = std::min(gw - 1, buckets.CellX(p.pixel.x() + r));
+      const int y0 = std::max(0, buckets.CellY(std::max(0.0, p.pixel.y() - r)));
+      const int y1 = std::min(gh - 1, buckets.CellY(p.pixel.y() + r));
+      const double occluding = p.depth * (1.0 - options.occlusion_ratio);  // nearer than this hides p
       bool hidden = false;
-      for (int y = std::max(0, by - 1); y <= std::min(gh - 1, by + 1) && !hidden; ++y) {
-        for (int x = std::max(0, bx - 1); x <= std::min(gw - 1, bx + 1) && !hidden; ++x) {
+      for (int y = y0; y <= y1 && !hidden; ++y) {
+        for (int x = x0; x <= x1 && !hidden; ++x) {
+          if (!(nearest[static_cast<std::size_t>(y) * gw + x] < occluding)) continue;
           for (const int* k = buckets.begin(x, y); k != buckets.end(x, y); ++k) {
             const LidarProjection& o = candidates[*k];
-            if (o.depth < p.depth * (1.0 - options.occlusion_ratio) && (o.pixel - p.pixel).squaredNorm() <= r * r) {
+            if (o.depth < occluding && (o.pixel - p.pixel).squaredNorm() <= r * r) {
               hidden = true;
               break;
             }
