@@ -1,5 +1,9 @@
 #include "image/image.h"
 
+#include <glog/logging.h>
+
+#include <Eigen/Core>
+#include <algorithm>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -79,6 +83,30 @@ void ComputeGradients(const ImageF& image, ImageF* gx, ImageF* gy) {
       }
     }
     if (w > 1) at(w - 1);
+  }
+}
+
+void ComputeGradientMagnitude(const ImageF& image, const cv::Rect& region, ImageF* magnitude) {
+  CHECK(magnitude->rows == image.rows && magnitude->cols == image.cols) << "magnitude and image sizes differ";
+  const int w = image.cols, h = image.rows;
+  const cv::Rect r = region & cv::Rect(0, 0, w, h);
+  if (r.empty()) return;
+  Eigen::ArrayXd gx(r.width), gy(r.width);
+  for (int y = r.y; y < r.y + r.height; ++y) {
+    const float* row = image.ptr<float>(y);
+    const float* up = image.ptr<float>(std::max(y - 1, 0));
+    const float* down = image.ptr<float>(std::min(y + 1, h - 1));
+    const float dy_scale = (y == 0 || y == h - 1) ? 1.0f : 0.5f;
+    for (int i = 0; i < r.width; ++i) {
+      const int x = r.x + i;
+      const int xl = std::max(x - 1, 0), xr = std::min(x + 1, w - 1);
+      const float dx_scale = (x == 0 || x == w - 1) ? 1.0f : 0.5f;
+      // The same float operations as ComputeGradients.
+      gx[i] = w > 1 ? dx_scale * (row[xr] - row[xl]) : 0.0f;
+      gy[i] = h > 1 ? dy_scale * (down[x] - up[x]) : 0.0f;
+    }
+    // Eigen's array sqrt: correctly rounded like std::sqrt, and vectorised.
+    Eigen::Map<Eigen::ArrayXf>(magnitude->ptr<float>(y) + r.x, r.width) = (gx * gx + gy * gy).sqrt().cast<float>();
   }
 }
 

@@ -26,4 +26,10 @@ void WriteGrayImage(const ImageF& image, const std::string& path);
 // per pixel.
 void ComputeGradients(const ImageF& image, ImageF* gx, ImageF* gy);
 
+// The magnitude of those gradients, sqrt(gx^2 + gy^2) in double rounded to
+// float, written into `region` (clipped to the image) of *magnitude, which
+// must have the image's size; the rest of it is left as it is. For callers
+// that need the magnitude in parts of the image only.
+void ComputeGradientMagnitude(const ImageF& image, const cv::Rect& region, ImageF* magnitude);
+
 }  // namespace pdlvo

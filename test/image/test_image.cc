@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
@@ -156,6 +157,34 @@ TEST(Image, GradientsOfALinearImage) {
       EXPECT_NEAR(gy(y, x), -3.0, 1e-5);
     }
   }
+}
+
+TEST(Image, GradientMagnitudeOfARegionIsThatOfTheWholeGradients) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> value(0.0f, 255.0f);
+  ImageF img(23, 31);
+  for (auto& px : img) px = value(rng);
+  ImageF gx, gy;
+  ComputeGradients(img, &gx, &gy);
+  const float untouched = -1.0f;
+  ImageF magnitude(img.rows, img.cols, untouched);
+  // One region inside, one over the top-left corner, one past the bottom-right.
+  const std::vector<cv::Rect> regions = {{5, 4, 9, 7}, {-3, -2, 6, 5}, {26, 19, 10, 10}};
+  for (const cv::Rect& r : regions) ComputeGradientMagnitude(img, r, &magnitude);
+  int written = 0;
+  for (int y = 0; y < img.rows; ++y) {
+    for (int x = 0; x < img.cols; ++x) {
+      const bool in = std::any_of(regions.begin(), regions.end(), [&](const cv::Rect& r) { return r.contains({x, y}); });
+      if (!in) {
+        EXPECT_EQ(magnitude(y, x), untouched) << x << " " << y;
+        continue;
+      }
+      ++written;
+      const double dx = gx(y, x), dy = gy(y, x);
+      EXPECT_EQ(magnitude(y, x), static_cast<float>(std::sqrt(dx * dx + dy * dy))) << x << " " << y;
+    }
+  }
+  EXPECT_EQ(written, 9 * 7 + 3 * 3 + 5 * 4);
 }
 
 TEST(Image, PngRoundTripAndColourToGray) {

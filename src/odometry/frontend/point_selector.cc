@@ -88,24 +88,10 @@ std::vector<Candidate> FindCandidates(const ImageF& image, const cv::Mat& mask,
                                       const SelectionOptions& options) {
   std::vector<Candidate> out;
   if (image.empty() || projections.empty()) return out;
-  ImageF gx, gy;
-  ComputeGradients(image, &gx, &gy);
-  ImageF magnitude(image.rows, image.cols);
-  Eigen::ArrayXd dx(image.cols), dy(image.cols), norm(image.cols);
-  for (int y = 0; y < image.rows; ++y) {
-    // As glibc's hypotf: in double, where the squares of floats are exact.
-    // Eigen's array sqrt is the same correctly rounded sqrt, vectorised
-    // (std::sqrt's errno path keeps the compiler from it); one statement per
-    // step, as the conversions would keep Eigen from vectorising the rest.
-    using Row = Eigen::Map<const Eigen::ArrayXf>;
-    dx = Row(gx.ptr<float>(y), image.cols).cast<double>();
-    dy = Row(gy.ptr<float>(y), image.cols).cast<double>();
-    norm = dx * dx + dy * dy;
-    norm = norm.sqrt();
-    Eigen::Map<Eigen::ArrayXf>(magnitude.ptr<float>(y), image.cols) = norm.cast<float>();
-  }
-  // Only the blocks a projection falls in need their median (the sky, the
-  // car's own body and wherever the LiDAR does not reach need none).
+  // Only the blocks a projection falls in need their gradients and median
+  // (the sky, the car's own body and wherever the LiDAR does not reach need
+  // none): the magnitude is computed there alone, with a pixel more to the
+  // right and below for the interpolation at the projections.
   const int b = options.border_px;
   const auto inside = [&](const LidarProjection& p) {
     const double u = p.pixel.x(), v = p.pixel.y();
@@ -115,6 +101,10 @@ std::vector<Candidate> FindCandidates(const ImageF& image, const cv::Mat& mask,
   cv::Mat1b wanted((image.rows + bs - 1) / bs, (image.cols + bs - 1) / bs, uint8_t{0});
   for (const LidarProjection& p : projections)
     if (inside(p)) wanted(static_cast<int>(p.pixel.y()) / bs, static_cast<int>(p.pixel.x()) / bs) = 1;
+  ImageF magnitude(image.rows, image.cols);
+  for (int by = 0; by < wanted.rows; ++by)
+    for (int bx = 0; bx < wanted.cols; ++bx)
+      if (wanted(by, bx)) ComputeGradientMagnitude(image, cv::Rect(bx * bs, by * bs, bs + 1, bs + 1), &magnitude);
   const cv::Mat1f medians = BlockMedians(magnitude, mask, bs, wanted);
   const ImageSampler sample_gradient(magnitude);
 
