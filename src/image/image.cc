@@ -52,40 +52,6 @@ void WriteGrayImage(const ImageF& image, const std::string& path) {
   if (!ok) throw FileError(path, "cannot write image");
 }
 
-void ComputeGradients(const ImageF& image, ImageF* gx, ImageF* gy) {
-  const int w = image.cols, h = image.rows;
-  gx->create(h, w);
-  gy->create(h, w);
-  for (int y = 0; y < h; ++y) {
-    const float* row = image.ptr<float>(y);
-    const float* up = image.ptr<float>(std::max(y - 1, 0));
-    const float* down = image.ptr<float>(std::min(y + 1, h - 1));
-    const float dy_scale = (y == 0 || y == h - 1) ? 1.0f : 0.5f;
-    float* ox = gx->ptr<float>(y);
-    float* oy = gy->ptr<float>(y);
-    const auto at = [&](int x) {
-      const int xl = std::max(x - 1, 0), xr = std::min(x + 1, w - 1);
-      const float dx_scale = (x == 0 || x == w - 1) ? 1.0f : 0.5f;
-      ox[x] = w > 1 ? dx_scale * (row[xr] - row[xl]) : 0.0f;
-      oy[x] = h > 1 ? dy_scale * (down[x] - up[x]) : 0.0f;
-    };
-    at(0);
-    // The interior without the clamps, which lets the compiler vectorise it.
-    if (h > 1) {
-      for (int x = 1; x < w - 1; ++x) {
-        ox[x] = 0.5f * (row[x + 1] - row[x - 1]);
-        oy[x] = dy_scale * (down[x] - up[x]);
-      }
-    } else {
-      for (int x = 1; x < w - 1; ++x) {
-        ox[x] = 0.5f * (row[x + 1] - row[x - 1]);
-        oy[x] = 0.0f;
-      }
-    }
-    if (w > 1) at(w - 1);
-  }
-}
-
 void ComputeGradientMagnitude(const ImageF& image, const cv::Rect& region, ImageF* magnitude) {
   CHECK(magnitude->rows == image.rows && magnitude->cols == image.cols) << "magnitude and image sizes differ";
   const int w = image.cols, h = image.rows;
@@ -101,7 +67,6 @@ void ComputeGradientMagnitude(const ImageF& image, const cv::Rect& region, Image
       const int x = r.x + i;
       const int xl = std::max(x - 1, 0), xr = std::min(x + 1, w - 1);
       const float dx_scale = (x == 0 || x == w - 1) ? 1.0f : 0.5f;
-      // The same float operations as ComputeGradients.
       gx[i] = w > 1 ? dx_scale * (row[xr] - row[xl]) : 0.0f;
       gy[i] = h > 1 ? dy_scale * (down[x] - up[x]) : 0.0f;
     }

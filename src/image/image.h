@@ -22,14 +22,11 @@ ImageF ToFloat(const cv::Mat1b& image);
 // decompression); raises InputError on failure.
 void WriteGrayImage(const ImageF& image, const std::string& path);
 
-// Central-difference gradients (one-sided at the border), in intensity units
-// per pixel.
-void ComputeGradients(const ImageF& image, ImageF* gx, ImageF* gy);
-
-// The magnitude of those gradients, sqrt(gx^2 + gy^2) in double rounded to
-// float, written into `region` (clipped to the image) of *magnitude, which
-// must have the image's size; the rest of it is left as it is. For callers
-// that need the magnitude in parts of the image only.
+// The magnitude of the central-difference gradients (one-sided at the
+// border; float, intensity units per pixel), sqrt(gx^2 + gy^2) in double
+// rounded to float, written into `region` (clipped to the image) of
+// *magnitude, which must have the image's size; the rest of it is left as it
+// is, for callers that need the magnitude in parts of the image only.
 void ComputeGradientMagnitude(const ImageF& image, const cv::Rect& region, ImageF* magnitude);
 
 }  // namespace pdlvo

@@ -147,25 +147,23 @@ TEST(ImagePyramid, MaskLevelsAreConservative) {
   EXPECT_EQ(levels[2](1, 1), 255);
 }
 
-TEST(Image, GradientsOfALinearImage) {
+TEST(Image, GradientMagnitudeOfALinearImage) {
   const ImageF img = MakeImage(20, 10, [](double u, double v) { return 2 * u - 3 * v; });
-  ImageF gx, gy;
-  ComputeGradients(img, &gx, &gy);
-  for (int y = 0; y < 10; ++y) {
-    for (int x = 0; x < 20; ++x) {
-      EXPECT_NEAR(gx(y, x), 2.0, 1e-5);
-      EXPECT_NEAR(gy(y, x), -3.0, 1e-5);
-    }
-  }
+  ImageF magnitude(img.rows, img.cols);
+  ComputeGradientMagnitude(img, cv::Rect(0, 0, img.cols, img.rows), &magnitude);
+  for (int y = 0; y < 10; ++y)
+    for (int x = 0; x < 20; ++x) EXPECT_NEAR(magnitude(y, x), std::sqrt(13.0), 1e-5);
 }
 
-TEST(Image, GradientMagnitudeOfARegionIsThatOfTheWholeGradients) {
+TEST(Image, GradientMagnitudeOfRegionsIsCentralDifferencesThereAndNothingElsewhere) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<float> value(0.0f, 255.0f);
   ImageF img(23, 31);
   for (auto& px : img) px = value(rng);
-  ImageF gx, gy;
-  ComputeGradients(img, &gx, &gy);
+  // Central differences, one-sided at the border.
+  const auto at = [&img](int y, int x) { return img(std::clamp(y, 0, img.rows - 1), std::clamp(x, 0, img.cols - 1)); };
+  const auto gx = [&](int y, int x) { return (x == 0 || x == img.cols - 1 ? 1.0f : 0.5f) * (at(y, x + 1) - at(y, x - 1)); };
+  const auto gy = [&](int y, int x) { return (y == 0 || y == img.rows - 1 ? 1.0f : 0.5f) * (at(y + 1, x) - at(y - 1, x)); };
   const float untouched = -1.0f;
   ImageF magnitude(img.rows, img.cols, untouched);
   // One region inside, one over the top-left corner, one past the bottom-right.
@@ -180,7 +178,7 @@ TEST(Image, GradientMagnitudeOfARegionIsThatOfTheWholeGradients) {
         continue;
       }
       ++written;
-      const double dx = gx(y, x), dy = gy(y, x);
+      const double dx = gx(y, x), dy = gy(y, x);  // float differences, squared in double
       EXPECT_EQ(magnitude(y, x), static_cast<float>(std::sqrt(dx * dx + dy * dy))) << x << " " << y;
     }
   }
