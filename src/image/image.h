@@ -9,7 +9,8 @@ namespace pdlvo {
 using ImageF = cv::Mat1f;
 
 // Reads an image file as 8-bit grayscale and converts it to float. Colour images
-// are converted to gray; 16-bit images are an error. Raises InputError naming
+// are converted to gray (a JPEG, .jpg or .jpeg, to the luma it stores);
+// 16-bit images are an error. Raises InputError naming
 // the file when it is missing or cannot be decoded.
 ImageF ReadGrayImage(const std::string& path);
 

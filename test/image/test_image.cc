@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <random>
 
 #include "camera/pinhole_camera.h"
@@ -196,6 +197,24 @@ TEST(Image, PngRoundTripAndColourToGray) {
   cv::Mat3b colour(4, 4, cv::Vec3b(100, 100, 100));
   cv::imwrite(dir.File("c.png"), colour);
   EXPECT_EQ(ReadGrayImage(dir.File("c.png"))(1, 1), 100.0f);
+}
+
+TEST(Image, AColourJpegReadsAsTheLumaItStores) {
+  testing::TempDir dir;
+  // Saturated colours, where the luma and a gray made of the decoded (and
+  // clipped) colour part.
+  cv::Mat3b colour(32, 32);
+  for (int y = 0; y < 32; ++y)
+    for (int x = 0; x < 32; ++x) colour(y, x) = cv::Vec3b(static_cast<uint8_t>(8 * x), 255, static_cast<uint8_t>(255 - 8 * y));
+  ASSERT_TRUE(cv::imwrite(dir.File("c.JPG"), colour));
+  const cv::Mat1b luma = cv::imread(dir.File("c.JPG"), cv::IMREAD_GRAYSCALE);
+  cv::Mat1b converted;
+  cv::cvtColor(cv::imread(dir.File("c.JPG"), cv::IMREAD_COLOR), converted, cv::COLOR_BGR2GRAY);
+  ASSERT_GT(cv::norm(luma, converted, cv::NORM_INF), 0.0) << "the test image must tell the two apart";
+  const ImageF gray = ReadGrayImage(dir.File("c.JPG"));
+  cv::Mat1f expected;
+  luma.convertTo(expected, CV_32F);
+  EXPECT_EQ(cv::norm(gray, expected, cv::NORM_INF), 0.0);
 }
 
 TEST(Image, BadImageFilesRaiseErrorsNamingTheFile) {
