@@ -214,7 +214,7 @@ struct PhotometricObservation {
         (*G)(m, 1) = dv[m];
       }
     }
-    if (B != nullptr) *B = ProjectionJacobian(p_bf);
+    if (B != nullptr) *B = target_camera.ProjectJacobian(p_cl) * R_cl_b;  // ProjectionJacobian(p_bf), p_cl at hand
     return true;
   }
 
