@@ -23,6 +23,14 @@ const std::string kScenarios = PDLVO_DATA_DIR "/scenarios";
 
 Scenario Load(const std::string& name) { return ReadScenarioYaml(kScenarios + "/" + name + ".yaml"); }
 
+// Two frames at a quarter of the size: enough to check what is written.
+SynthesisOptions TwoSmallFrames() {
+  SynthesisOptions options;
+  options.frames = 2;
+  options.scale = 0.25;
+  return options;
+}
+
 std::string ReadBytes(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
@@ -41,9 +49,7 @@ TEST(Synthesizer, EveryScenarioParsesAndRendersTwoFramesAtQuarterScale) {
     const Scenario scenario = ReadScenarioYaml(entry.path().string());
     EXPECT_GE(scenario.frames, 300) << entry.path();
     testing::TempDir dir;
-    SynthesisOptions options;
-    options.frames = 2;
-    options.scale = 0.25;
+    SynthesisOptions options = TwoSmallFrames();
     SynthesizeSequence(scenario, dir.File("seq"), options);
     const SequenceReader reader(dir.File("seq"));
     ASSERT_EQ(reader.num_frames(), 2) << entry.path();
@@ -63,9 +69,7 @@ TEST(Synthesizer, EveryScenarioParsesAndRendersTwoFramesAtQuarterScale) {
 TEST(Synthesizer, WritesTheNcltLayoutDeterministically) {
   const Scenario scenario = Load("campus_day");
   testing::TempDir dir;
-  SynthesisOptions options;
-  options.frames = 2;
-  options.scale = 0.25;
+  SynthesisOptions options = TwoSmallFrames();
   options.format = SynthesisOptions::Format::kNclt;
   SynthesizeSequence(scenario, dir.File("a"), options);
   SynthesizeSequence(scenario, dir.File("b"), options);
@@ -88,9 +92,7 @@ TEST(Synthesizer, WritesTheNcltLayoutDeterministically) {
 TEST(Synthesizer, SameSeedGivesIdenticalFilesWhateverTheThreads) {
   const Scenario scenario = Load("campus_day");
   testing::TempDir dir;
-  SynthesisOptions options;
-  options.frames = 2;
-  options.scale = 0.25;
+  SynthesisOptions options = TwoSmallFrames();
   options.write_depth = true;
   options.num_threads = 1;
   SynthesizeSequence(scenario, dir.File("a"), options);
@@ -110,9 +112,7 @@ TEST(Synthesizer, SameSeedGivesIdenticalFilesWhateverTheThreads) {
 TEST(Synthesizer, PgmImagesHoldTheSameFramesAsPng) {
   const Scenario scenario = Load("campus_day");
   testing::TempDir dir;
-  SynthesisOptions options;
-  options.frames = 2;
-  options.scale = 0.25;
+  SynthesisOptions options = TwoSmallFrames();
   SynthesizeSequence(scenario, dir.File("png"), options);
   options.image_format = ImageFormat::kPgm;
   SynthesizeSequence(scenario, dir.File("pgm"), options);
