@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <filesystem>
+#include <numeric>
+#include <random>
 #include <opencv2/imgcodecs.hpp>
 
 #include "io/sequence.h"
@@ -184,6 +186,45 @@ TEST(Frontend, NearSurfaceWinsBehindAPole) {
     if (p.depth < 5.0) ++pole;
   }
   EXPECT_GT(pole, 150);
+}
+
+TEST(Frontend, OcclusionTestFindsWhatASearchOfAllPairsFinds) {
+  // Random points 2-20 m ahead; for radii below, at and above the grid's
+  // smallest cell (8 px), the survivors must be exactly those that no other
+  // projection within the radius is in front of.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> lateral(-1.0, 1.0), depth(2.0, 20.0);
+  LidarScan scan;
+  for (int i = 0; i < 3000; ++i) {
+    const double x = depth(rng);
+    pcl::PointXYZI p;
+    p.x = static_cast<float>(x);
+    p.y = static_cast<float>(lateral(rng) * x);
+    p.z = static_cast<float>(0.5 * lateral(rng) * x);
+    p.intensity = 0.5f;
+    scan.points.push_back(p);
+  }
+  const Rig rig = OneCameraRig();
+  ProjectionOptions none_hidden;
+  none_hidden.occlusion_ratio = 1.0;  // nothing is nearer than depth x 0
+  const std::vector<LidarProjection> all = ProjectScan(scan, rig, none_hidden).front();
+  ASSERT_GT(all.size(), 1000u);
+  for (double radius : {0.7, 3.0, 8.0, 12.5}) {
+    ProjectionOptions options;
+    options.occlusion_radius_px = radius;
+    std::vector<int> expected;
+    for (const LidarProjection& p : all) {
+      const bool hidden = std::any_of(all.begin(), all.end(), [&](const LidarProjection& o) {
+        return o.depth < p.depth * (1.0 - options.occlusion_ratio) && (o.pixel - p.pixel).squaredNorm() <= radius * radius;
+      });
+      if (!hidden) expected.push_back(p.point_index);
+    }
+    const std::vector<std::vector<LidarProjection>> projected = ProjectScan(scan, rig, options);
+    std::vector<int> kept;
+    for (const LidarProjection& p : projected[0]) kept.push_back(p.point_index);
+    EXPECT_EQ(kept, expected) << "radius " << radius;
+    EXPECT_LT(kept.size(), all.size()) << "radius " << radius << " hides nothing: the test tells nothing";
+  }
 }
 
 TEST(Frontend, EmptyAndNanScansAreHandled) {
