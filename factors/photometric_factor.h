@@ -63,12 +63,15 @@ struct TrackingResidual {
     obs.CheckTarget();
   }
 
-  void Prefetch(const PoseEvaluation* x) const { obs.PrefetchTarget(x[0].R * p_bk + x[0].t); }
+  // The point in the target body frame at x.
+  Eigen::Vector3d TargetPoint(const PoseEvaluation* x) const { return x[0].R * p_bk + x[0].t; }
+
+  void Prefetch(const PoseEvaluation* x) const { obs.PrefetchTarget(TargetPoint(x)); }
 
   // Residuals, and their linearisation when `lin` is not null.
   void Evaluate(const PoseEvaluation* x, double* residuals, Linearization* lin) const {
     const Eigen::Matrix3d& R = x[0].R;
-    const Eigen::Vector3d p_bf = R * p_bk + x[0].t;
+    const Eigen::Vector3d p_bf = TargetPoint(x);
     if (lin == nullptr) {
       obs.ResidualsAndJacobian(p_bf, residuals, nullptr, nullptr);
       return;
@@ -107,14 +110,17 @@ struct BAResidual {
       if (first_estimates[i] != nullptr) first_estimate[i].emplace(first_estimates[i]);
   }
 
-  void Prefetch(const PoseEvaluation* x) const {
-    obs.PrefetchTarget(x[1].R.transpose() * (x[0].R * p_bk + x[0].t - x[1].t));
+  // The point in the target body frame with the host at k and the target at f.
+  Eigen::Vector3d TargetPoint(const PoseEvaluation& k, const PoseEvaluation& f) const {
+    return f.R.transpose() * (k.R * p_bk + k.t - f.t);
   }
+
+  void Prefetch(const PoseEvaluation* x) const { obs.PrefetchTarget(TargetPoint(x[0], x[1])); }
 
   void Evaluate(const PoseEvaluation* x, double* residuals, Linearization* lin) const {
     const PoseEvaluation& k = x[0];
     const PoseEvaluation& f = x[1];
-    const Eigen::Vector3d p_bf = f.R.transpose() * (k.R * p_bk + k.t - f.t);
+    const Eigen::Vector3d p_bf = TargetPoint(k, f);
     if (lin == nullptr) {
       obs.ResidualsAndJacobian(p_bf, residuals, nullptr, nullptr);
       return;
@@ -124,7 +130,7 @@ struct BAResidual {
     if (inside && (first_estimate[0] || first_estimate[1])) {
       const PoseEvaluation& k0 = first_estimate[0] ? *first_estimate[0] : k;
       const PoseEvaluation& f0 = first_estimate[1] ? *first_estimate[1] : f;
-      const Eigen::Vector3d p_bf0 = f0.R.transpose() * (k0.R * p_bk + k0.t - f0.t);
+      const Eigen::Vector3d p_bf0 = TargetPoint(k0, f0);
       Geometry(obs.ProjectionJacobian(p_bf0), k0, f0, p_bf0, &lin->D);
       return;
     }

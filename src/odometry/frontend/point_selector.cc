@@ -102,9 +102,14 @@ std::vector<Candidate> FindCandidates(const ImageF& image, const cv::Mat& mask,
   for (const LidarProjection& p : projections)
     if (inside(p)) wanted(static_cast<int>(p.pixel.y()) / bs, static_cast<int>(p.pixel.x()) / bs) = 1;
   ImageF magnitude(image.rows, image.cols);
-  for (int by = 0; by < wanted.rows; ++by)
-    for (int bx = 0; bx < wanted.cols; ++bx)
-      if (wanted(by, bx)) ComputeGradientMagnitude(image, cv::Rect(bx * bs, by * bs, bs + 1, bs + 1), &magnitude);
+  for (int by = 0; by < wanted.rows; ++by) {
+    for (int bx = 0; bx < wanted.cols; ++bx) {
+      if (!wanted(by, bx)) continue;
+      const int first = bx;  // a run of wanted blocks along the row is one region
+      while (bx + 1 < wanted.cols && wanted(by, bx + 1)) ++bx;
+      ComputeGradientMagnitude(image, cv::Rect(first * bs, by * bs, (bx - first + 1) * bs + 1, bs + 1), &magnitude);
+    }
+  }
   const cv::Mat1f medians = BlockMedians(magnitude, mask, bs, wanted);
   const ImageSampler sample_gradient(magnitude);
 
