@@ -139,8 +139,13 @@ struct PhotometricObservation {
   // The target image and its derivatives at the pattern pixels around the
   // projection uv; false if the pattern is not usable there.
   bool SamplePattern(const Eigen::Vector2d& uv, double* values, double* du, double* dv) const {
-    if (!warped && target_mask == nullptr && target_image->EvaluateShifted(uv.x(), uv.y(), offsets, values, du, dv))
-      return true;
+    // Away from the image borders and without a mask, one check per sample
+    // suffices (the same values as below).
+    if (target_mask == nullptr) {
+      if (warped ? target_image->EvaluateOffsets(uv.x(), uv.y(), target_offsets, values, du, dv)
+                 : target_image->EvaluateShifted(uv.x(), uv.y(), offsets, values, du, dv))
+        return true;
+    }
     if (!PatternUsable(uv.x(), uv.y())) return false;
     for (int m = 0; m < N; ++m) {
       const Eigen::Vector2d o = TargetOffset(m);

@@ -82,6 +82,33 @@ class ImageSampler {
     return true;
   }
 
+  // Value and derivatives at (u + o_m.x, v + o_m.y) for N real offsets (a
+  // warped pattern). Returns false, writing nothing, unless every sample lies
+  // in [0, width - 1) x [0, height - 1), where Evaluate does not clamp; there
+  // each result is Evaluate's, bit for bit.
+  template <int N>
+  bool EvaluateOffsets(double u, double v, const Eigen::Matrix<double, 2, N>& offsets, double* value, double* du,
+                       double* dv) const {
+    double pu[N], pv[N];
+    for (int m = 0; m < N; ++m) {
+      pu[m] = u + offsets(0, m);
+      pv[m] = v + offsets(1, m);
+      if (!(pu[m] >= 0.0 && pv[m] >= 0.0 && pu[m] < width_ - 1 && pv[m] < height_ - 1)) return false;
+    }
+    for (int m = 0; m < N; ++m) {
+      const int x0 = static_cast<int>(pu[m]), y0 = static_cast<int>(pv[m]);
+      const double fx = pu[m] - x0, fy = pv[m] - y0;
+      const float* p = data_ + y0 * stride_ + x0;
+      const double i00 = p[0], i10 = p[1], i01 = p[stride_], i11 = p[stride_ + 1];
+      const double top = i00 + fx * (i10 - i00);
+      const double bottom = i01 + fx * (i11 - i01);
+      value[m] = top + fy * (bottom - top);
+      du[m] = (i10 - i00) + fy * ((i11 - i01) - (i10 - i00));
+      dv[m] = bottom - top;
+    }
+    return true;
+  }
+
   double operator()(double u, double v) const {
     double value, du, dv;
     Evaluate(u, v, &value, &du, &dv);

@@ -114,6 +114,38 @@ TEST(ImageSampler, ShiftedSamplesEqualSingleSamplesAndStopShortOfTheLastRowAndCo
   EXPECT_FALSE(sampler.EvaluateShifted<3>(1e30, 20.0, offsets, value, du, dv));
 }
 
+TEST(ImageSampler, SamplesAtRealOffsetsEqualSingleSamplesBitForBitAndStopShortOfTheLastRowAndColumn) {
+  const ImageF img = MakeImage(40, 30, [](double u, double v) { return 100.0 + 50.0 * std::sin(0.3 * u + 0.2 * v); });
+  const ImageSampler sampler(img);
+  Eigen::Matrix<double, 2, 3> offsets;
+  offsets << -2.3, 1.4, 0.2,  //
+      0.1, -1.2, 2.5;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(2.3, 37.6), V(1.2, 26.5);
+  double value[3], du[3], dv[3];
+  for (int i = 0; i < 200; ++i) {
+    const double u = U(rng), v = V(rng);
+    ASSERT_TRUE(sampler.EvaluateOffsets<3>(u, v, offsets, value, du, dv)) << u << " " << v;
+    for (int m = 0; m < 3; ++m) {
+      double value1, du1, dv1;
+      sampler.Evaluate(u + offsets(0, m), v + offsets(1, m), &value1, &du1, &dv1);
+      EXPECT_EQ(value[m], value1);
+      EXPECT_EQ(du[m], du1);
+      EXPECT_EQ(dv[m], dv1);
+    }
+  }
+  // Every sample must lie in [0, 39) x [0, 29): offset (1.4, -1.2) reaches
+  // u = 39 from u = 37.6, offset (0.2, 2.5) reaches v = 29 from v = 26.5,
+  // offset (-2.3, 0.1) reaches u = 0 from u = 2.3.
+  EXPECT_TRUE(sampler.EvaluateOffsets<3>(37.59, 26.49, offsets, value, du, dv));
+  EXPECT_FALSE(sampler.EvaluateOffsets<3>(37.6, 20.0, offsets, value, du, dv));
+  EXPECT_FALSE(sampler.EvaluateOffsets<3>(20.0, 26.5, offsets, value, du, dv));
+  EXPECT_FALSE(sampler.EvaluateOffsets<3>(2.29, 20.0, offsets, value, du, dv));
+  EXPECT_FALSE(sampler.EvaluateOffsets<3>(20.0, 1.19, offsets, value, du, dv));
+  EXPECT_FALSE(sampler.EvaluateOffsets<3>(std::nan(""), 20.0, offsets, value, du, dv));
+  EXPECT_FALSE(sampler.EvaluateOffsets<3>(1e30, 20.0, offsets, value, du, dv));
+}
+
 TEST(ImagePyramid, AveragingFollowsThePixelCentreConvention) {
   // A horizontal ramp I = u: level k at pixel u_k holds the level-0 coordinate
   // of that pixel's centre, FromLevel(u_k, k).

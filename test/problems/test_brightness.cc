@@ -32,5 +32,23 @@ TEST(Brightness, FewOrFlatSamplesKeepTheGain) {
   EXPECT_NEAR(b.b, 130.0 - 120.0, 1e-9);
 }
 
+TEST(Brightness, EverySampleCountsWhateverItsPlace) {
+  // An odd count: the last sample is left over by the fit's paired sums.
+  std::vector<IntensityPair> samples;
+  for (int i = 0; i < 11; ++i) samples.push_back({20.0 + 17.0 * i, 0.8 * (20.0 + 17.0 * i) + 7.0});
+  const Brightness exact = EstimateBrightness(samples, Brightness{});
+  EXPECT_NEAR(exact.a, 0.8, 1e-9);
+  EXPECT_NEAR(exact.b, 7.0, 1e-9);
+  // The last sample 5 levels brighter (within the Huber threshold) moves the fit.
+  samples.back().target += 5.0;
+  const Brightness moved = EstimateBrightness(samples, Brightness{});
+  EXPECT_GT(moved.a, exact.a + 1e-3);
+  // The same samples in reverse order give the same fit.
+  std::vector<IntensityPair> reversed(samples.rbegin(), samples.rend());
+  const Brightness again = EstimateBrightness(reversed, Brightness{});
+  EXPECT_NEAR(again.a, moved.a, 1e-12);
+  EXPECT_NEAR(again.b, moved.b, 1e-9);
+}
+
 }  // namespace
 }  // namespace pdlvo
