@@ -46,12 +46,7 @@ class ImageSampler {
     const int y0 = std::min(static_cast<int>(v), height_ - 2);
     const double fx = u - x0, fy = v - y0;
     const float* p = data_ + y0 * stride_ + x0;
-    const double i00 = p[0], i10 = p[1], i01 = p[stride_], i11 = p[stride_ + 1];
-    const double top = i00 + fx * (i10 - i00);
-    const double bottom = i01 + fx * (i11 - i01);
-    *value = top + fy * (bottom - top);
-    *du = (i10 - i00) + fy * ((i11 - i01) - (i10 - i00));
-    *dv = bottom - top;
+    Interpolate(p, fx, fy, value, du, dv);
   }
 
   // Value and derivatives at (u + o_m.x, v + o_m.y) for N integer offsets
@@ -72,12 +67,7 @@ class ImageSampler {
     const float* centre = data_ + y0 * stride_ + x0;
     for (std::size_t m = 0; m < N; ++m) {
       const float* p = centre + offsets[m].y() * stride_ + offsets[m].x();
-      const double i00 = p[0], i10 = p[1], i01 = p[stride_], i11 = p[stride_ + 1];
-      const double top = i00 + fx * (i10 - i00);
-      const double bottom = i01 + fx * (i11 - i01);
-      value[m] = top + fy * (bottom - top);
-      du[m] = (i10 - i00) + fy * ((i11 - i01) - (i10 - i00));
-      dv[m] = bottom - top;
+      Interpolate(p, fx, fy, &value[m], &du[m], &dv[m]);
     }
     return true;
   }
@@ -99,12 +89,7 @@ class ImageSampler {
       const int x0 = static_cast<int>(pu[m]), y0 = static_cast<int>(pv[m]);
       const double fx = pu[m] - x0, fy = pv[m] - y0;
       const float* p = data_ + y0 * stride_ + x0;
-      const double i00 = p[0], i10 = p[1], i01 = p[stride_], i11 = p[stride_ + 1];
-      const double top = i00 + fx * (i10 - i00);
-      const double bottom = i01 + fx * (i11 - i01);
-      value[m] = top + fy * (bottom - top);
-      du[m] = (i10 - i00) + fy * ((i11 - i01) - (i10 - i00));
-      dv[m] = bottom - top;
+      Interpolate(p, fx, fy, &value[m], &du[m], &dv[m]);
     }
     return true;
   }
@@ -139,6 +124,17 @@ class ImageSampler {
   }
 
  private:
+  // The interpolant and its derivatives in the cell whose top-left pixel is
+  // p, at the fractions (fx, fy) of the cell.
+  void Interpolate(const float* p, double fx, double fy, double* value, double* du, double* dv) const {
+    const double i00 = p[0], i10 = p[1], i01 = p[stride_], i11 = p[stride_ + 1];
+    const double top = i00 + fx * (i10 - i00);
+    const double bottom = i01 + fx * (i11 - i01);
+    *value = top + fy * (bottom - top);
+    *du = (i10 - i00) + fy * ((i11 - i01) - (i10 - i00));
+    *dv = bottom - top;
+  }
+
   const float* data_ = nullptr;
   int stride_ = 0;
   int width_ = 0;
