@@ -84,6 +84,20 @@ TEST(ImageSampler, JetCarriesTheSameDerivative) {
   EXPECT_EQ(r.v[1], dv);
 }
 
+// Expects value, du, dv of N samples at (u, v) + offsets to be those of
+// single Evaluate calls, within `tolerance` (0: exactly).
+template <int N>
+void ExpectSingleSamples(const ImageSampler& sampler, double u, double v, const Eigen::Matrix<double, 2, N>& offsets,
+                         const double* value, const double* du, const double* dv, double tolerance) {
+  for (int m = 0; m < N; ++m) {
+    double value1, du1, dv1;
+    sampler.Evaluate(u + offsets(0, m), v + offsets(1, m), &value1, &du1, &dv1);
+    EXPECT_NEAR(value[m], value1, tolerance) << "sample " << m << " at " << u << " " << v;
+    EXPECT_NEAR(du[m], du1, tolerance) << "sample " << m << " at " << u << " " << v;
+    EXPECT_NEAR(dv[m], dv1, tolerance) << "sample " << m << " at " << u << " " << v;
+  }
+}
+
 TEST(ImageSampler, ShiftedSamplesEqualSingleSamplesAndStopShortOfTheLastRowAndColumn) {
   const ImageF img = MakeImage(40, 30, [](double u, double v) { return 100.0 + 50.0 * std::sin(0.3 * u + 0.2 * v); });
   const ImageSampler sampler(img);
@@ -91,17 +105,13 @@ TEST(ImageSampler, ShiftedSamplesEqualSingleSamplesAndStopShortOfTheLastRowAndCo
                                                   Eigen::Vector2i(0, 2)};
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> U(2, 38), V(1, 27);
+  Eigen::Matrix<double, 2, 3> as_real;
+  for (int m = 0; m < 3; ++m) as_real.col(m) = offsets[m].cast<double>();
   double value[3], du[3], dv[3];
   for (int i = 0; i < 200; ++i) {
     const double u = U(rng), v = V(rng);
     ASSERT_TRUE(sampler.EvaluateShifted<3>(u, v, offsets, value, du, dv)) << u << " " << v;
-    for (int m = 0; m < 3; ++m) {
-      double value1, du1, dv1;
-      sampler.Evaluate(u + offsets[m].x(), v + offsets[m].y(), &value1, &du1, &dv1);
-      EXPECT_NEAR(value[m], value1, 1e-9);
-      EXPECT_NEAR(du[m], du1, 1e-9);
-      EXPECT_NEAR(dv[m], dv1, 1e-9);
-    }
+    ExpectSingleSamples(sampler, u, v, as_real, value, du, dv, 1e-9);
   }
   // Every sample must lie in [0, 39) x [0, 29): offset (1, -1) reaches u = 39
   // from u = 38, offset (0, 2) reaches v = 29 from v = 27.
@@ -126,13 +136,7 @@ TEST(ImageSampler, SamplesAtRealOffsetsEqualSingleSamplesBitForBitAndStopShortOf
   for (int i = 0; i < 200; ++i) {
     const double u = U(rng), v = V(rng);
     ASSERT_TRUE(sampler.EvaluateOffsets<3>(u, v, offsets, value, du, dv)) << u << " " << v;
-    for (int m = 0; m < 3; ++m) {
-      double value1, du1, dv1;
-      sampler.Evaluate(u + offsets(0, m), v + offsets(1, m), &value1, &du1, &dv1);
-      EXPECT_EQ(value[m], value1);
-      EXPECT_EQ(du[m], du1);
-      EXPECT_EQ(dv[m], dv1);
-    }
+    ExpectSingleSamples(sampler, u, v, offsets, value, du, dv, 0.0);  // bit for bit
   }
   // Every sample must lie in [0, 39) x [0, 29): offset (1.4, -1.2) reaches
   // u = 39 from u = 37.6, offset (0.2, 2.5) reaches v = 29 from v = 26.5,
