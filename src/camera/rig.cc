@@ -104,6 +104,20 @@ std::vector<Eigen::Isometry3d> CaptureExtrinsics(const Rig& rig, const Vector6d&
   return out;
 }
 
+double CaptureMidpoint(const Rig& rig) {
+  if (rig.cameras.empty()) return 0.0;
+  const auto [earliest, latest] = std::minmax_element(
+      rig.cameras.begin(), rig.cameras.end(),
+      [](const RigCamera& a, const RigCamera& b) { return a.time_offset_s < b.time_offset_s; });
+  return 0.5 * (earliest->time_offset_s + latest->time_offset_s);
+}
+
+Rig WithTimeOffsetsFrom(const Rig& rig, double time) {
+  Rig out = rig;
+  for (RigCamera& camera : out.cameras) camera.time_offset_s -= time;
+  return out;
+}
+
 Eigen::Isometry3d RigidTransformFromRowMajor(const std::vector<double>& m, const std::string& where) {
   if (m.size() != 16) throw InputError(where + ": expected 16 numbers");
   Eigen::Matrix4d M;

@@ -66,6 +66,15 @@ struct Rig {
 // frame's time into the camera as it was when it took its image.
 std::vector<Eigen::Isometry3d> CaptureExtrinsics(const Rig& rig, const Vector6d& twist_body);
 
+// The middle of the cameras' capture times relative to the frame time (s):
+// the mean of the earliest and the latest time_offset_s; 0 for a synchronised
+// rig.
+double CaptureMidpoint(const Rig& rig);
+
+// The rig with its cameras' time offsets taken relative to `time` (s,
+// relative to the frame time) instead: time_offset_s - time each.
+Rig WithTimeOffsetsFrom(const Rig& rig, double time);
+
 // Reads rig.yaml; masks are loaded from files relative to its folder. Raises
 // InputError on a missing file, unknown key, non-finite number, non-rigid
 // transform, non-positive size or focal length, or a mask of the wrong size.

@@ -31,8 +31,17 @@ std::vector<KeyframePoint> BodyPoints(const std::vector<DepthPoint>& points, con
 }  // namespace
 
 Odometry::Odometry(const Rig& rig, const OdometryOptions& options)
-    : rig_(rig), options_(options), tracker_(rig, options.tracking),
-      mapper_(rig, options.ba, options.window_size, options.run_ba && options.mapping_thread) {}
+    : options_(options),
+      estimation_time_(options.compensate_time_offsets ? CaptureMidpoint(rig) : 0.0),
+      rig_(WithTimeOffsetsFrom(rig, estimation_time_)),
+      tracker_(rig_, options.tracking),
+      mapper_(rig_, options.ba, options.window_size, options.run_ba && options.mapping_thread) {}
+
+Eigen::Isometry3d Odometry::EstimatedToFrameTime(const Vector6d& twist) const {
+  // T_w_b(t) = T_w_b(t_estimated) Exp((t - t_estimated) twist), t the frame time.
+  if (estimation_time_ == 0.0) return Eigen::Isometry3d::Identity();
+  return SE3Exp(-estimation_time_ * CaptureTwist(twist));
+}
 
 Vector6d Odometry::MotionTo(const StampedPose& now) const {
   if (recent_poses_.empty()) return Vector6d::Zero();
@@ -71,7 +80,9 @@ LidarScan Odometry::KeyframeScan(const Frame& frame, const Eigen::Isometry3d& T_
                                   bool* borrowed) {
   *borrowed = false;
   if (frame.scan.size() > 0) {
-    LidarScan scan = options_.deskew_scans ? DeskewScan(frame.scan, LidarTwist(rig_, twist)) : frame.scan;
+    LidarScan scan = frame.scan;
+    if (!options_.deskew_scans) scan.time.clear();  // every point as if measured at the frame time
+    scan = DeskewScan(scan, LidarTwist(rig_, twist), estimation_time_);
     earlier_scan_ = EarlierScan{scan, frame.index, T_w_b};
     return scan;
   }
@@ -82,7 +93,9 @@ LidarScan Odometry::KeyframeScan(const Frame& frame, const Eigen::Isometry3d& T_
   // may have moved it).
   const auto keyframe = std::find_if(keyframes_.rbegin(), keyframes_.rend(),
                                      [this](const Keyframe& k) { return k.index == earlier_scan_->index; });
-  const Eigen::Isometry3d& T_w_b_earlier = keyframe != keyframes_.rend() ? keyframe->T_w_b : earlier_scan_->T_w_b;
+  const Eigen::Isometry3d T_w_b_earlier = keyframe != keyframes_.rend()
+                                              ? keyframe->T_w_b * keyframe->T_estimated_frame.inverse()
+                                              : earlier_scan_->T_w_b;
   const Eigen::Isometry3f T_now_earlier =
       (rig_.T_body_lidar.inverse() * T_w_b.inverse() * T_w_b_earlier * rig_.T_body_lidar).cast<float>();
   LidarScan moved = earlier;
@@ -118,7 +131,12 @@ bool Odometry::MakeKeyframe(const Frame& frame, const std::vector<ImagePyramid>&
   result->frontend_ms = Millis(start);
   result->keyframe_points = static_cast<int>(points.size());
   if (result->keyframe_points < options_.min_keyframe_points) return false;
-  keyframes_.push_back({frame.index, frame.timestamp, T_w_b, BodyPoints(points, images, rig_, extrinsics)});
+  const Eigen::Isometry3d T_estimated_frame = EstimatedToFrameTime(twist);
+  std::vector<KeyframePoint> body_points = BodyPoints(points, images, rig_, extrinsics);
+  const Eigen::Isometry3f T_frame_estimated = T_estimated_frame.inverse().cast<float>();
+  for (KeyframePoint& p : body_points) p.p_b = T_frame_estimated * p.p_b;
+  keyframes_.push_back({frame.index, frame.timestamp, T_w_b * T_estimated_frame, std::move(body_points),
+                        T_estimated_frame});
   // Tracked against the newest keyframe so far: where the BA moves that one,
   // this one moves with it until the BA has refined it too.
   reference_id_ = restart_window ? -1 : keyframe_id_;
@@ -150,16 +168,19 @@ bool Odometry::MakeKeyframe(const Frame& frame, const std::vector<ImagePyramid>&
 }
 
 FrameResult Odometry::Process(const Frame& frame) {
-  const FrameResult result = ProcessFrame(frame);
-  QueuePose(result);
+  FrameResult result = ProcessFrame(frame);
+  const Eigen::Isometry3d T_estimated_frame = EstimatedToFrameTime(twist_);
+  QueuePose(result, T_estimated_frame);
+  result.T_w_b = result.T_w_b * T_estimated_frame;
   return result;
 }
 
-void Odometry::QueuePose(const FrameResult& result) {
+void Odometry::QueuePose(const FrameResult& result, const Eigen::Isometry3d& T_estimated_frame) {
+  const Eigen::Isometry3d T_w_b = result.T_w_b * T_estimated_frame;
   if (newest_refined_ || keyframe_id_ < 0)
-    queued_poses_.push_back({result.timestamp, keyframe_id_, Eigen::Isometry3d::Identity(), result.T_w_b});
+    queued_poses_.push_back({result.timestamp, keyframe_id_, Eigen::Isometry3d::Identity(), T_w_b});
   else
-    queued_poses_.push_back({result.timestamp, keyframe_id_, T_w_kf_.inverse() * result.T_w_b, std::nullopt});
+    queued_poses_.push_back({result.timestamp, keyframe_id_, T_w_kf_.inverse() * T_w_b, std::nullopt});
 }
 
 std::vector<StampedPose> Odometry::TakeFinalPoses() {
@@ -309,7 +330,7 @@ void Odometry::TakeMappingUpdate(FrameResult* result) {
     // The window holds the newest keyframes, so search from the back.
     for (auto it = keyframes_.rbegin(); it != keyframes_.rend(); ++it) {
       if (it->index != id) continue;
-      it->T_w_b = pose;
+      it->T_w_b = pose * it->T_estimated_frame;
       break;
     }
   }

@@ -58,8 +58,10 @@ struct OdometryOptions {
   bool deskew_scans = true;
   // Cameras with a time offset (RigCamera::time_offset_s) are placed where
   // they were when they took their image, along the frame's estimated
-  // motion, in tracking, in the window BA and for their LiDAR depth; false:
-  // as if every camera fired at the frame time (the ablation).
+  // motion, in tracking, in the window BA and for their LiDAR depth, and the
+  // body is estimated at the middle of the capture times (Odometry::
+  // estimation_time_); false: as if every camera fired at the frame time
+  // (the ablation).
   bool compensate_time_offsets = true;
 
   OdometryOptions() {
@@ -76,7 +78,7 @@ struct OdometryOptions {
 struct FrameResult {
   int index = 0;
   double timestamp = 0.0;
-  Eigen::Isometry3d T_w_b = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d T_w_b = Eigen::Isometry3d::Identity();  // at the frame time
   bool tracked = false;   // false: the pose is the motion prediction
   bool keyframe = false;
   int keyframe_points = -1;  // points with depth a keyframe attempt found (-1: none tried)
@@ -104,8 +106,11 @@ struct KeyframePoint {
 struct Keyframe {
   int index;         // frame index
   double timestamp;
-  Eigen::Isometry3d T_w_b;  // the window BA's latest estimate; final once marginalised
-  std::vector<KeyframePoint> points;
+  Eigen::Isometry3d T_w_b;  // at the frame time: the window BA's latest estimate; final once marginalised
+  std::vector<KeyframePoint> points;  // in the body frame at the frame time
+  // The body at the odometry's estimation time -> at the frame time (along
+  // the keyframe's motion): T_w_b = the estimate x this.
+  Eigen::Isometry3d T_estimated_frame = Eigen::Isometry3d::Identity();
 };
 
 class Odometry {
@@ -143,9 +148,12 @@ class Odometry {
 
  private:
   FrameResult ProcessFrame(const Frame& frame);
-  // Queues the frame's pose for TakeFinalPoses: final now, or relative to the
-  // newest keyframe until the mapping has refined it.
-  void QueuePose(const FrameResult& result);
+  // Queues the frame's pose for TakeFinalPoses (result.T_w_b at the
+  // estimation time, then T_estimated_frame to the frame time): final now,
+  // or relative to the newest keyframe until the mapping has refined it.
+  void QueuePose(const FrameResult& result, const Eigen::Isometry3d& T_estimated_frame);
+  // The body at the estimation time -> at the frame time, along `twist`.
+  Eigen::Isometry3d EstimatedToFrameTime(const Vector6d& twist) const;
   // False, changing nothing, when the frame has fewer than
   // options_.min_keyframe_points points with depth.
   // `twist` is the frame's motion (body, per second).
@@ -162,7 +170,7 @@ class Odometry {
   // zero without compensation.
   Vector6d CaptureTwist(const Vector6d& twist) const;
   // The scan that gives the keyframe its depth, in the LiDAR frame at the
-  // frame's time: the frame's own, deskewed; without one, the newest
+  // estimation time: the frame's own, deskewed; without one, the newest
   // keyframe's scan moved by the estimated motion (*borrowed set); else empty.
   LidarScan KeyframeScan(const Frame& frame, const Eigen::Isometry3d& T_w_b, const Vector6d& twist, bool* borrowed);
   // The cameras in use (options_.tracking.cameras) with an image in this frame.
@@ -171,8 +179,15 @@ class Odometry {
   // (and T_w_kf_ for the newest keyframe), its time into result->ba_ms.
   void TakeMappingUpdate(FrameResult* result);
 
-  Rig rig_;
   OdometryOptions options_;
+  // The time, relative to the frame time, the body pose is estimated at: the
+  // middle of the cameras' capture times (CaptureMidpoint) where time offsets
+  // are compensated, else 0. A motion estimated with an error places each
+  // camera off by that error times the camera's time from the body's, so
+  // the body is estimated where the longest of those times is shortest
+  // (on PandaSet 41 ms instead of 100 ms); poses go out at the frame time.
+  double estimation_time_;
+  Rig rig_;  // the time offsets from estimation_time_
   Tracker tracker_;
   Mapper mapper_;
   std::deque<int> keyframes_in_mapping_;  // submitted to mapper_, not yet processed, oldest first
@@ -187,7 +202,7 @@ class Odometry {
   struct QueuedPose {
     double t;
     int kf_id;
-    Eigen::Isometry3d T_kf_b;
+    Eigen::Isometry3d T_kf_b;  // the body at the frame time, the keyframe at the estimation time
     std::optional<Eigen::Isometry3d> T_w_b;
   };
   std::deque<QueuedPose> queued_poses_;

@@ -162,6 +162,35 @@ TEST(Rig, CaptureExtrinsicsPlaceEachCameraAtItsTriggerTime) {
   EXPECT_TRUE(CaptureExtrinsics(rig, Vector6d::Zero())[1].isApprox(rig.cameras[1].T_cam_body));
 }
 
+// The body estimated at the middle of the capture times: the cameras'
+// offsets from there, and a camera's place along the motion unchanged.
+TEST(Rig, OffsetsFromTheCaptureMidpointPlaceTheCamerasAlike) {
+  testing::TempDir dir;
+  dir.Write("rig.yaml", kOneCameraRig);
+  Rig rig = ReadRigYaml(dir.File("rig.yaml"));
+  EXPECT_EQ(CaptureMidpoint(rig), 0.0);
+  for (double offset : {-0.0186, -0.0999, -0.05}) {
+    rig.cameras.push_back(rig.cameras[0]);
+    rig.cameras.back().time_offset_s = offset;
+  }
+  rig.cameras[0].time_offset_s = -0.03;
+  const double midpoint = CaptureMidpoint(rig);
+  EXPECT_NEAR(midpoint, -0.05925, 1e-15);
+  const Rig from_midpoint = WithTimeOffsetsFrom(rig, midpoint);
+  EXPECT_NEAR(from_midpoint.cameras[1].time_offset_s, 0.04065, 1e-15);
+  EXPECT_NEAR(from_midpoint.cameras[2].time_offset_s, -0.04065, 1e-15);
+  EXPECT_NEAR(CaptureMidpoint(from_midpoint), 0.0, 1e-15);
+  // T_w_b(t) = T_w_b(t_mid) Exp((t - t_mid) twist): each camera is where the
+  // frame-time body puts it, T_cam_mid = T_cam_frame T_frame_mid.
+  Vector6d twist;
+  twist << 9.0, 0.5, -0.2, 0.02, -0.03, 0.4;
+  const Eigen::Isometry3d T_frame_mid = SE3Exp(midpoint * twist);
+  const std::vector<Eigen::Isometry3d> at_frame = CaptureExtrinsics(rig, twist);
+  const std::vector<Eigen::Isometry3d> at_mid = CaptureExtrinsics(from_midpoint, twist);
+  for (int c = 0; c < rig.num_cameras(); ++c)
+    EXPECT_LT((at_mid[c].matrix() - (at_frame[c] * T_frame_mid).matrix()).norm(), 1e-12) << c;
+}
+
 TEST(Rig, MaskOfTheWrongSizeIsAnError) {
   testing::TempDir dir;
   cv::imwrite(dir.File("m.png"), cv::Mat(10, 10, CV_8UC1, cv::Scalar(255)));

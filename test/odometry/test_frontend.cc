@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "io/sequence.h"
+#include "lidar/lidar_deskew.h"
 #include "odometry/frontend/depth_evaluation.h"
 #include "odometry/frontend/lidar_projection.h"
 #include "odometry/frontend/point_selector.h"
@@ -110,6 +111,40 @@ TEST(Frontend, DeskewLowersTheDepthErrorAtCarSpeed) {
               raw_median, raw_outliers, fixed_median, fixed_outliers);
   EXPECT_LT(fixed_median, 0.7 * raw_median);
   EXPECT_LT(fixed_outliers, raw_outliers);
+}
+
+// Deskewing to another time is deskewing to the frame time, then moving the
+// sensor along the motion to that time; a scan without per-point times
+// counts as measured at the frame time.
+TEST(Frontend, DeskewToAnotherTimeIsDeskewThenTheMotionThere) {
+  LidarScan scan;
+  for (int i = 0; i < 200; ++i) {
+    pcl::PointXYZI p;
+    p.x = 10.0f * std::cos(0.1f * i);
+    p.y = 10.0f * std::sin(0.1f * i);
+    p.z = 0.01f * i - 1.0f;
+    scan.points.push_back(p);
+    scan.time.push_back(-0.1f + 0.0005f * i);
+  }
+  Vector6d twist;
+  twist << 8.0, 0.3, 0.1, 0.01, -0.02, 0.3;
+  const double to_time = -0.06;
+  const LidarScan at_frame = DeskewScan(scan, twist);
+  const LidarScan there = DeskewScan(scan, twist, to_time);
+  const Eigen::Isometry3d T_there_frame = SE3Exp(-to_time * twist);
+  LidarScan timeless = scan;
+  timeless.time.clear();
+  const LidarScan rigid = DeskewScan(timeless, twist, to_time);
+  ASSERT_EQ(there.size(), scan.size());
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    const Eigen::Vector3d expected = T_there_frame * at_frame.points[i].getVector3fMap().cast<double>();
+    EXPECT_LT((there.points[i].getVector3fMap().cast<double>() - expected).norm(), 1e-4) << i;
+    const Eigen::Vector3d moved = T_there_frame * scan.points[i].getVector3fMap().cast<double>();
+    EXPECT_LT((rigid.points[i].getVector3fMap().cast<double>() - moved).norm(), 1e-4) << i;
+  }
+  // 8 m/s over 60 ms: half a metre at least.
+  EXPECT_GT((there.points[100].getVector3fMap() - at_frame.points[100].getVector3fMap()).norm(), 0.48);
+  EXPECT_EQ(DeskewScan(timeless, twist).points[7].x, scan.points[7].x);
 }
 
 TEST(Frontend, BudgetIsSharedFairlyAndABlindedCameraGetsNone) {
