@@ -50,7 +50,7 @@ void Summarise(const std::vector<PhotometricBlock<N>>& blocks,
                const Eigen::Isometry3d& T, int n, double loss_scale, TrackingLevelStats* stats,
                TrackingResult* result) {
   double sq = 0.0;
-  int inliers = 0;
+  int inliers = 0, same_camera = 0, same_camera_inliers = 0;
   Eigen::VectorXd pair_sum = Eigen::VectorXd::Zero(n * n), pair_sq = pair_sum, pair_count = pair_sum;
   Eigen::VectorXd pair_residual_sq = pair_sum, pair_inliers = pair_sum;
   for (const PhotometricBlock<N>& b : blocks) {
@@ -67,6 +67,10 @@ void Summarise(const std::vector<PhotometricBlock<N>>& blocks,
     sq += block_sq;
     const bool inlier = block_sq <= N * 4.0 * loss_scale * loss_scale;
     inliers += inlier;
+    if (b.pair % (n + 1) == 0) {  // pair = keyframe camera * n + current camera
+      ++same_camera;
+      same_camera_inliers += inlier;
+    }
     pair_residual_sq[b.pair] += block_sq;
     pair_inliers[b.pair] += inlier;
   }
@@ -76,6 +80,8 @@ void Summarise(const std::vector<PhotometricBlock<N>>& blocks,
   result->explained_variance = spread > 0.0 ? 1.0 - sq / spread : 0.0;
   stats->rmse = std::sqrt(sq / (N * blocks.size()));
   result->inlier_fraction = static_cast<double>(inliers) / blocks.size();
+  result->same_camera_inlier_fraction =
+      same_camera > 0 ? static_cast<double>(same_camera_inliers) / same_camera : 0.0;
   result->pair_residuals = Eigen::MatrixXi::Zero(n, n);
   result->pair_rmse = Eigen::MatrixXd::Zero(n, n);
   result->pair_inlier_fraction = Eigen::MatrixXd::Zero(n, n);
@@ -239,19 +245,22 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
   const TrackingLevelStats& finest = result.levels.back();
   result.rmse = finest.rmse;
   result.residuals = finest.residuals;
-  if (finest.level != 0 || finest.residuals < options_.min_residuals) {
-    result.failure = "too few residuals (" + std::to_string(finest.residuals) + ")";
-  } else if (!(finest.rmse <= options_.max_rmse)) {
-    result.failure = "RMSE too high (" + std::to_string(finest.rmse) + ")";
-  } else if (result.inlier_fraction < options_.min_inlier_fraction) {
-    result.failure = "too few inliers (" + std::to_string(result.inlier_fraction) + ")";
-  } else if (!(result.explained_variance >= options_.min_explained_variance)) {
-    result.failure = "the keyframe does not explain the images (explained variance " +
-                     std::to_string(result.explained_variance) + ")";
-  } else {
-    result.success = true;
-  }
+  result.failure = TrackingVerdict(result, options_);
+  result.success = result.failure.empty();
   return result;
+}
+
+std::string TrackingVerdict(const TrackingResult& result, const TrackingOptions& options) {
+  if (result.levels.empty() || result.levels.back().level != 0 || result.residuals < options.min_residuals)
+    return "too few residuals (" + std::to_string(result.residuals) + ")";
+  if (!(result.rmse <= options.max_rmse)) return "RMSE too high (" + std::to_string(result.rmse) + ")";
+  if (std::max(result.inlier_fraction, result.same_camera_inlier_fraction) < options.min_inlier_fraction)
+    return "too few inliers (" + std::to_string(result.inlier_fraction) + ", of the same-camera blocks " +
+           std::to_string(result.same_camera_inlier_fraction) + ")";
+  if (!(result.explained_variance >= options.min_explained_variance))
+    return "the keyframe does not explain the images (explained variance " +
+           std::to_string(result.explained_variance) + ")";
+  return "";
 }
 
 TrackingResult Tracker::Track(const std::vector<ImagePyramid>& current, const Eigen::Isometry3d& initial,

@@ -60,8 +60,14 @@ struct TrackingOptions {
   double max_rmse = 20.0;            // verdict: failure above this final RMSE
   int min_residuals = 60;            // verdict: failure with fewer blocks
   // Verdict: failure when fewer than this fraction of the finest level's
-  // blocks end with a per-pixel RMS below 2 x loss_scale (a wrong minimum
-  // leaves many blocks far off while the RMSE may still look moderate).
+  // blocks end with a per-pixel RMS below 2 x loss_scale, and fewer than
+  // this fraction of its same-camera blocks too (a wrong minimum leaves many
+  // blocks far off while the RMSE may still look moderate). Either share
+  // can be low at the right pose: cross-view blocks compare two cameras'
+  // responses from two view angles, and on real images half of them may
+  // stay above that (PandaSet, full size, 5 m/s: 50% against 69% of the
+  // same-camera ones); in fast turns a camera sees little of what it saw,
+  // and its few same-camera blocks lie at the image borders.
   // Measured: wrong minima ended at 55-62%, good tracks at 69-93% (a 1 m
   // gap on campus_day at 69%); with the cross-view patterns warped, one wrong
   // minimum of a stress test ends at 72% and passes (test_tracking_problem:
@@ -111,6 +117,9 @@ struct TrackingResult {
   double rmse = 0.0;    // per pattern pixel, at the finest level
   int residuals = 0;    // blocks at the finest level
   double inlier_fraction = 0.0;  // of those blocks, per-pixel RMS below 2 x loss_scale
+  // The same of the blocks between a camera and itself (0 where there are
+  // none).
+  double same_camera_inlier_fraction = 0.0;
   // 1 - (sum of squared residuals) / (sum of squared deviations of the target
   // intensities from their pair's mean), finest level: how much of the
   // images the keyframe's points explain (about 0 for noise).
@@ -181,5 +190,9 @@ class Tracker {
 // Initial guesses in DSO's spirit: the given motion prediction, zero motion,
 // and the prediction with small rotations about each axis (+- angle_rad).
 std::vector<Eigen::Isometry3d> TrackingGuesses(const Eigen::Isometry3d& prediction, double angle_rad = 0.035);
+
+// Why a track with these figures (its finest level last in result.levels)
+// failed the options' verdict, or "" when it passed.
+std::string TrackingVerdict(const TrackingResult& result, const TrackingOptions& options);
 
 }  // namespace pdlvo

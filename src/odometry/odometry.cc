@@ -170,9 +170,20 @@ bool Odometry::MakeKeyframe(const Frame& frame, const std::vector<ImagePyramid>&
 FrameResult Odometry::Process(const Frame& frame) {
   FrameResult result = ProcessFrame(frame);
   const Eigen::Isometry3d T_estimated_frame = EstimatedToFrameTime(twist_);
-  QueuePose(result, T_estimated_frame);
+  QueueFirstPose();
+  if (first_keyframe_)
+    first_pose_ = StampedPose{result.timestamp, result.T_w_b};
+  else
+    QueuePose(result, T_estimated_frame);
   result.T_w_b = result.T_w_b * T_estimated_frame;
   return result;
+}
+
+void Odometry::QueueFirstPose() {
+  if (!first_pose_) return;
+  queued_poses_.push_back({first_pose_->t, keyframe_id_, Eigen::Isometry3d::Identity(),
+                           first_pose_->T_w_b * EstimatedToFrameTime(twist_)});
+  first_pose_.reset();
 }
 
 void Odometry::QueuePose(const FrameResult& result, const Eigen::Isometry3d& T_estimated_frame) {
@@ -302,6 +313,7 @@ void Odometry::FinishMapping() {
   mapper_.WaitUntilIdle();
   FrameResult ignored;
   TakeMappingUpdate(&ignored);
+  QueueFirstPose();
 }
 
 void Odometry::TakeMappingUpdate(FrameResult* result) {

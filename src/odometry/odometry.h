@@ -152,6 +152,9 @@ class Odometry {
   // estimation time, then T_estimated_frame to the frame time): final now,
   // or relative to the newest keyframe until the mapping has refined it.
   void QueuePose(const FrameResult& result, const Eigen::Isometry3d& T_estimated_frame);
+  // Queues first_pose_, if any, at the frame time along the motion now known
+  // (twist_).
+  void QueueFirstPose();
   // The body at the estimation time -> at the frame time, along `twist`.
   Eigen::Isometry3d EstimatedToFrameTime(const Vector6d& twist) const;
   // False, changing nothing, when the frame has fewer than
@@ -233,6 +236,9 @@ class Odometry {
     std::vector<ImagePyramid> pyramids;
   };
   std::optional<FirstKeyframe> first_keyframe_;
+  // Its frame's pose at the estimation time, queued for TakeFinalPoses once
+  // the motion that takes it to the frame time is known (with the next frame).
+  std::optional<StampedPose> first_pose_;
   std::vector<DepthPoint> keyframe_points_;  // the newest keyframe's, for its cues
   int frames_since_keyframe_ = 0;
   double last_rmse_ = 0.0;  // of the previous successful track

@@ -92,7 +92,7 @@ TEST(TrackingProblem, PairFiguresAddUpToTheWhole) {
   const int n = seq.reader->rig().num_cameras();
   ASSERT_EQ(r.pair_rmse.rows(), n);
   ASSERT_EQ(r.pair_inlier_fraction.cols(), n);
-  double blocks = 0.0, squares = 0.0, inliers = 0.0;
+  double blocks = 0.0, squares = 0.0, inliers = 0.0, same_blocks = 0.0, same_inliers = 0.0;
   int cross_pairs = 0;
   for (int j = 0; j < n; ++j) {
     for (int l = 0; l < n; ++l) {
@@ -108,12 +108,56 @@ TEST(TrackingProblem, PairFiguresAddUpToTheWhole) {
       blocks += count;
       squares += count * r.pair_rmse(j, l) * r.pair_rmse(j, l);
       inliers += count * r.pair_inlier_fraction(j, l);
+      if (j == l) {
+        same_blocks += count;
+        same_inliers += count * r.pair_inlier_fraction(j, l);
+      }
     }
   }
   EXPECT_GT(cross_pairs, 0);
   EXPECT_EQ(blocks, r.residuals);
   EXPECT_NEAR(std::sqrt(squares / blocks), r.rmse, 1e-9 * r.rmse);
   EXPECT_NEAR(inliers / blocks, r.inlier_fraction, 1e-12);
+  ASSERT_GT(same_blocks, 0.0);
+  EXPECT_NEAR(same_inliers / same_blocks, r.same_camera_inlier_fraction, 1e-12);
+}
+
+// The inlier test passes when either share suffices: all blocks (in fast
+// turns a camera's few same-camera blocks lie at its borders) or the
+// same-camera ones (on real images cross-view blocks compare two cameras'
+// responses). The other tests keep their order.
+TEST(TrackingProblem, VerdictWantsInliersAmongAllBlocksOrAmongTheSameCameraOnes) {
+  const TrackingOptions options;
+  TrackingResult good;
+  good.levels.resize(1);
+  good.residuals = 2000;
+  good.rmse = 12.0;
+  good.inlier_fraction = 0.8;
+  good.same_camera_inlier_fraction = 0.8;
+  good.explained_variance = 0.8;
+  EXPECT_EQ(TrackingVerdict(good, options), "");
+  TrackingResult r = good;
+  r.inlier_fraction = 0.636;  // PandaSet, full size, last frame: cross-view blocks at 50%
+  r.same_camera_inlier_fraction = 0.69;
+  EXPECT_EQ(TrackingVerdict(r, options), "");
+  r.inlier_fraction = 0.82;  // fast_turns
+  r.same_camera_inlier_fraction = 0.55;
+  EXPECT_EQ(TrackingVerdict(r, options), "");
+  r.inlier_fraction = 0.6;  // a wrong minimum
+  r.same_camera_inlier_fraction = 0.62;
+  EXPECT_NE(TrackingVerdict(r, options).find("too few inliers"), std::string::npos);
+  r = good;
+  r.rmse = 25.0;
+  EXPECT_NE(TrackingVerdict(r, options).find("RMSE"), std::string::npos);
+  r = good;
+  r.residuals = 10;
+  EXPECT_NE(TrackingVerdict(r, options).find("too few residuals"), std::string::npos);
+  r = good;
+  r.levels[0].level = 1;  // the finest level was never reached
+  EXPECT_NE(TrackingVerdict(r, options).find("too few residuals"), std::string::npos);
+  r = good;
+  r.explained_variance = 0.1;
+  EXPECT_NE(TrackingVerdict(r, options).find("explain"), std::string::npos);
 }
 
 // The square-root batch hands Ceres the same cost, gradient and Gauss-Newton

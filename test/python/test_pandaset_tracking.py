@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
-"""The real 360-degree rig end to end: converts the first frames of the shared PandaSet piece with
-scripts/pandaset_to_pdlvo.py and runs pdlvo_run on them, asserting every frame tracked and the ATE against
-the ground truth.
+"""The real 360-degree rig end to end: converts the first frames of the shared PandaSet piece (half size) and
+its fastest frames (full size) with scripts/pandaset_to_pdlvo.py and runs pdlvo_run on them, asserting every
+frame tracked and the ATE against the ground truth.
 
 Usage: test_pandaset_tracking.py PDLVO_RUN  (the pdlvo_run executable; ctest passes it)
 """
@@ -42,6 +42,28 @@ class PandasetTracking(unittest.TestCase):
             # The LiDAR gives the scale: the path is not shrunk or stretched.
             estimated = metrics["path_length_m"]
             self.assertLess(abs(estimated - metrics["gt_path_length_m"]), 0.05 * metrics["gt_path_length_m"])
+
+    def test_fastest_frames_at_full_size_track_from_a_moving_start(self):
+        # Frames 24-35, 4-5 m/s, starting in motion: the cameras fire 19-100 ms before the frame time, so the
+        # body is estimated at the middle of those times and its poses are moved back to the frame time (the
+        # first one once the motion is known). Before that the last frame was lost (63.6% inliers over all
+        # blocks, 69% over the same-camera ones) and the ATE was 1.5 cm; with the first pose left where the
+        # body was estimated, 5.7 cm.
+        with tempfile.TemporaryDirectory(prefix="pdlvo_pandaset_") as tmp:
+            seq = os.path.join(tmp, "seq")
+            subprocess.run([sys.executable, SCRIPT, f"--sequence={REAL}", f"--out={seq}", "--frames=24:35"],
+                           check=True, stdout=subprocess.DEVNULL)
+            out = os.path.join(tmp, "out")
+            run = subprocess.run([PDLVO_RUN, f"--sequence={seq}", f"--out={out}", "--sequential"],
+                                 capture_output=True, text=True)
+            self.assertEqual(run.returncode, 0, run.stderr)
+            with open(os.path.join(out, "metrics.json")) as f:
+                metrics = json.load(f)
+            print(f"PandaSet frames 24-35 at full size: {metrics['tracked_frames']}/{metrics['frames']} tracked, "
+                  f"ATE {metrics['ate_rmse_m']:.4f} m ({metrics['ate_percent']:.2f}% of "
+                  f"{metrics['gt_path_length_m']:.2f} m)")
+            self.assertEqual(metrics["tracked_frames"], 12)
+            self.assertLess(metrics["ate_rmse_m"], 0.02)
 
 
 if __name__ == "__main__":
