@@ -117,28 +117,42 @@ int main(int argc, char** argv) {
       twist_keyframe = GroundTruthTwist(reader, FLAGS_keyframe);
       twist_frame = GroundTruthTwist(reader, FLAGS_frame);
     }
-    // The keyframe's depths as the odometry takes them: the scan deskewed to
-    // the frame time, projected into each camera at its capture time.
-    const pdlvo::LidarScan scan = pdlvo::DeskewScan(keyframe.scan, pdlvo::LidarTwist(rig, twist_keyframe));
+    // As the odometry does: each body estimated at the middle of the cameras'
+    // capture times (docs/design.md, "Estimation time"), the keyframe's scan
+    // deskewed to it and projected into each camera at its capture time.
+    const double estimation_time = FLAGS_twist == "none" ? 0.0 : pdlvo::CaptureMidpoint(rig);
+    const pdlvo::Rig rig_estimated = pdlvo::WithTimeOffsetsFrom(rig, estimation_time);
+    // T_w_b(frame time) = T_w_b(estimation time) x this.
+    const Eigen::Isometry3d T_estimated_frame_keyframe = pdlvo::SE3Exp(-estimation_time * twist_keyframe);
+    const Eigen::Isometry3d T_estimated_frame_current = pdlvo::SE3Exp(-estimation_time * twist_frame);
+    const pdlvo::LidarScan scan =
+        pdlvo::DeskewScan(keyframe.scan, pdlvo::LidarTwist(rig, twist_keyframe), estimation_time);
     pdlvo::SelectionOptions selection;
     selection.target_total = FLAGS_points;
     const auto points = pdlvo::SelectPoints(
-        keyframe.images, rig, pdlvo::ProjectScan(scan, rig, pdlvo::CaptureExtrinsics(rig, twist_keyframe), {}),
+        keyframe.images, rig_estimated,
+        pdlvo::ProjectScan(scan, rig_estimated, pdlvo::CaptureExtrinsics(rig_estimated, twist_keyframe), {}),
         selection);
-    pdlvo::Tracker tracker(rig, options);
+    pdlvo::Tracker tracker(rig_estimated, options);
     tracker.SetKeyframe(pdlvo::BuildPyramids(keyframe.images, {}), points, twist_keyframe);
     const auto current = pdlvo::BuildPyramids(frame.images, {});
-    const pdlvo::TrackingResult r =
-        FLAGS_guesses ? tracker.TrackWithGuesses(current, pdlvo::TrackingGuesses(init), 12.0, twist_frame)
-                      : tracker.Track(current, init, twist_frame);
+    const Eigen::Isometry3d init_estimated = T_estimated_frame_current * init * T_estimated_frame_keyframe.inverse();
+    pdlvo::TrackingResult r =
+        FLAGS_guesses
+            ? tracker.TrackWithGuesses(current, pdlvo::TrackingGuesses(init_estimated), 12.0, twist_frame)
+            : tracker.Track(current, init_estimated, twist_frame);
+    r.T_cur_kf = T_estimated_frame_current.inverse() * r.T_cur_kf * T_estimated_frame_keyframe;  // frame times
 
     const Eigen::Vector3d t = r.T_cur_kf.translation();
     const Eigen::Quaterniond q(r.T_cur_kf.linear());
-    std::printf("%s%s\nT_cur_kf: t = [%.5f %.5f %.5f] m, q = [%.6f %.6f %.6f %.6f] (x y z w)\n",
+    std::printf("%s%s\nT_cur_kf (frame times): t = [%.5f %.5f %.5f] m, q = [%.6f %.6f %.6f %.6f] (x y z w)\n",
                 r.success ? "tracking succeeded" : "tracking FAILED: ", r.failure.c_str(), t.x(), t.y(), t.z(), q.x(),
                 q.y(), q.z(), q.w());
-    std::printf("rmse %.3f over %d blocks (%.1f%% inliers), %d iterations, %.1f ms; explained variance %.3f\n",
-                r.rmse, r.residuals, 100.0 * r.inlier_fraction, r.iterations, r.time_ms, r.explained_variance);
+    std::printf(
+        "rmse %.3f over %d blocks (%.1f%% inliers, %.1f%% of the same-camera ones), %d iterations, %.1f ms; "
+        "explained variance %.3f\n",
+        r.rmse, r.residuals, 100.0 * r.inlier_fraction, 100.0 * r.same_camera_inlier_fraction, r.iterations,
+        r.time_ms, r.explained_variance);
     for (const auto& l : r.levels)
       std::printf("  level %d: %5d blocks, rmse %7.3f, %2d iterations, %.1f ms (select %.1f, brightness %.1f, build "
                   "%.1f, evaluate %.1f, linear solve %.1f, rest of the solver %.1f)\n",
@@ -170,6 +184,7 @@ int main(int argc, char** argv) {
     json.AddNumber("time_ms", r.time_ms);
     json.AddNumber("rmse", r.rmse);
     json.AddNumber("inlier_fraction", r.inlier_fraction);
+    json.AddNumber("same_camera_inlier_fraction", r.same_camera_inlier_fraction);
     json.AddNumber("explained_variance", r.explained_variance);
     const auto json_pairs = [](const Eigen::MatrixXd& m) {
       std::string text = "[";
