@@ -24,8 +24,8 @@ DEFINE_string(frames_csv, "",
               "If set, also write one line per frame: index, t, converged, keyframe, fitness (m^2), scan_points "
               "(after cropping and voxel filtering), registered_points (without the moving ones), map_points.");
 DEFINE_string(method, "gicp", "Scan-to-map registration: gicp (PCL's generalized ICP) or ndt.");
-DEFINE_double(voxel_m, 0.5, "Voxel size (m) of the filtered scans that are registered.");
-DEFINE_double(map_voxel_m, 0.25, "Voxel size (m) of the local map (finer than --voxel_m: better surface covariances).");
+DEFINE_double(voxel_m, 0.25, "Voxel size (m) of the filtered scans that are registered.");
+DEFINE_double(map_voxel_m, 0.25, "Voxel size (m) of the local map.");
 DEFINE_int32(map_keyframes, 10, "The local map holds the last N keyframe scans.");
 DEFINE_double(keyframe_m, 1.0, "A scan becomes a keyframe after this translation (m) since the last one ...");
 DEFINE_double(keyframe_deg, 10.0, "... or this rotation (degrees).");
@@ -82,7 +82,7 @@ pdlvo::LidarOdometryOptions OptionsFromFlags() {
 int main(int argc, char** argv) {
   pdlvo::tools::ParseFlags(
       &argc, &argv,
-      "pdlvo_lidar_odometry --sequence=DIR [--format=...] --out=FILE.tum [--method=gicp|ndt] [--voxel_m=0.5]\n"
+      "pdlvo_lidar_odometry --sequence=DIR [--format=...] --out=FILE.tum [--method=gicp|ndt] [--voxel_m=0.25]\n"
       "                     [--map_keyframes=10] [--keyframe_m=1] [--start_frame=N] [--max_frames=N] [--json=FILE]\n"
       "A LiDAR-only reference odometry: every scan (range-cropped, voxel-filtered) is registered to a local map of\n"
       "the last N keyframe scans in the world frame, from a constant-velocity guess. Writes T_w_body of every frame\n"

@@ -24,7 +24,12 @@ RegistrationMethod ParseRegistrationMethod(const std::string& name, const std::s
 
 struct LidarOdometryOptions {
   RegistrationMethod method = RegistrationMethod::kGicp;
-  double voxel_m = 0.5;           // voxel leaf of the registered scans
+  // Voxel leaf of the registered scans: the map's. Coarser, the few surfaces
+  // across the direction of travel that fix the motion along it thin out,
+  // and the constant-velocity guess stands where the road and the walls
+  // alone leave that motion free (KITTI drive, docs/datasets.md: 0.5 m ended
+  // 4.7 cm from the visual odometry, 0.25 m 2.5 cm).
+  double voxel_m = 0.25;
   double map_voxel_m = 0.25;      // voxel leaf of the local map (finer: better surface covariances)
   int map_keyframes = 10;         // the local map holds this many keyframe scans
   double keyframe_m = 1.0;        // a new keyframe after this much translation ...

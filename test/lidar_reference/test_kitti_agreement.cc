@@ -35,7 +35,7 @@ TEST(KittiAgreement, VisualOdometryAgreesWithTheLidarReference) {
   ASSERT_EQ(RunCommand(std::string(PDLVO_BIN_DIR) + "/pdlvo_run --sequence=" + kDrive + " --format=kitti --out=" +
                 dir.File("vo") + " > /dev/null 2>&1"),
             0);
-  // Both with their defaults, all 78 frames (about 5 s + 20 s on 2 cores).
+  // Both with their defaults, all 78 frames (about 5 s + 50 s on 2 cores).
   ASSERT_EQ(RunCommand(std::string(PDLVO_BIN_DIR) + "/pdlvo_lidar_odometry --sequence=" + kDrive +
                 " --format=kitti --out=" + dir.File("lidar.tum") + " > /dev/null 2>&1"),
             0);
@@ -53,13 +53,14 @@ TEST(KittiAgreement, VisualOdometryAgreesWithTheLidarReference) {
   const double length_ratio = PathLength(visual) / PathLength(lidar);
   std::printf("KITTI 78 frames: visual vs LiDAR APE rmse %.4f m (%.2f%% of %.2f m), max %.4f m, path ratio %.3f\n",
               ape.stats.rmse, ape.rmse_percent, ape.path_length_m, ape.stats.max, length_ratio);
-  // Measured: rmse 0.047 m, max 0.102 m, path ratio 0.955. Without leaving out the moving returns
-  // (--reject_moving=false) the LiDAR reference is pulled by the traffic: rmse 0.080 m, max
-  // 0.237 m, which these bounds fail; its path stays long from a few centimetres of jitter per
-  // frame while the car stands, which the ratio's bounds allow.
+  // Measured: rmse 0.025 m, max 0.053 m, path ratio 0.973. With the scans registered at 0.5 m
+  // voxels (--voxel_m=0.5) the constant-velocity guess stands along the road: rmse 0.047 m, max
+  // 0.102 m; without leaving out the moving returns (--reject_moving=false) the traffic pulls it:
+  // rmse 0.080 m, max 0.237 m. These bounds fail both. Its path stays long from a few millimetres
+  // of jitter per frame while the car stands, which the ratio's bounds allow.
   EXPECT_GT(ape.path_length_m, 7.5);
-  EXPECT_LT(ape.stats.rmse, 0.065);
-  EXPECT_LT(ape.stats.max, 0.16);
+  EXPECT_LT(ape.stats.rmse, 0.035);
+  EXPECT_LT(ape.stats.max, 0.08);
   EXPECT_GT(length_ratio, 0.88);
   EXPECT_LT(length_ratio, 1.05);
 }
