@@ -123,9 +123,9 @@ TEST(TrackingProblem, PairFiguresAddUpToTheWhole) {
 }
 
 // The inlier test passes when either share suffices: all blocks (in fast
-// turns a camera's few same-camera blocks lie at its borders) or the
-// same-camera ones (on real images cross-view blocks compare two cameras'
-// responses). The other tests keep their order.
+// turns a camera sees little of what it saw) or the same-camera ones (on
+// real images cross-view blocks compare two cameras' responses). The other
+// tests keep their order.
 TEST(TrackingProblem, VerdictWantsInliersAmongAllBlocksOrAmongTheSameCameraOnes) {
   const TrackingOptions options;
   TrackingResult good;
