@@ -141,7 +141,7 @@ TEST(TrackingProblem, VerdictWantsInliersAmongAllBlocksOrAmongTheSameCameraOnes)
   r.same_camera_inlier_fraction = 0.69;
   EXPECT_EQ(TrackingVerdict(r, options), "");
   r.inlier_fraction = 0.82;  // fast_turns
-  r.same_camera_inlier_fraction = 0.55;
+  r.same_camera_inlier_fraction = 0.64;
   EXPECT_EQ(TrackingVerdict(r, options), "");
   r.inlier_fraction = 0.6;  // a wrong minimum
   r.same_camera_inlier_fraction = 0.62;
