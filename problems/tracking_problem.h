@@ -68,11 +68,12 @@ struct TrackingOptions {
   // stay above that (PandaSet, full size, 5 m/s: 50% against 69% of the
   // same-camera ones); in fast turns a camera sees little of what it saw
   // (fast_turns, half size, frame 45 against keyframe 40 from the ground
-  // truth: 82% of all blocks, 64% of its 253 same-camera ones). Measured over all blocks on synthetic sequences:
-  // wrong minima ended at 55-62%, good tracks at 69-93% (a 1 m
-  // gap on campus_day at 69%); with the cross-view patterns warped, one wrong
-  // minimum of a stress test ends at 72% and passes (test_tracking_problem:
-  // PanoramaSurvivesABlindedFrontCamera), so the inliers cannot part them.
+  // truth: 82% of all blocks, 64% of its 253 same-camera ones). Measured
+  // over all blocks on synthetic sequences: wrong minima ended at 55-62%,
+  // good tracks at 69-93% (a 1 m gap on campus_day at 69%); with the
+  // cross-view patterns warped, one wrong minimum of a stress test ends at
+  // 72% and passes (test_tracking_problem: PanoramaSurvivesABlindedFrontCamera),
+  // so the inliers cannot part them.
   double min_inlier_fraction = 0.65;
   // Verdict: failure when the keyframe's points explain less than this
   // fraction of the variance of the target intensities (TrackingResult::

@@ -122,9 +122,8 @@ int main(int argc, char** argv) {
     // deskewed to it and projected into each camera at its capture time.
     const double estimation_time = FLAGS_twist == "none" ? 0.0 : pdlvo::CaptureMidpoint(rig);
     const pdlvo::Rig rig_estimated = pdlvo::WithTimeOffsetsFrom(rig, estimation_time);
-    // T_w_b(frame time) = T_w_b(estimation time) x this.
-    const Eigen::Isometry3d T_estimated_frame_keyframe = pdlvo::SE3Exp(-estimation_time * twist_keyframe);
-    const Eigen::Isometry3d T_estimated_frame_current = pdlvo::SE3Exp(-estimation_time * twist_frame);
+    const Eigen::Isometry3d T_estimated_frame_keyframe = pdlvo::EstimatedToFrameTime(estimation_time, twist_keyframe);
+    const Eigen::Isometry3d T_estimated_frame_current = pdlvo::EstimatedToFrameTime(estimation_time, twist_frame);
     const pdlvo::LidarScan scan =
         pdlvo::DeskewScan(keyframe.scan, pdlvo::LidarTwist(rig, twist_keyframe), estimation_time);
     pdlvo::SelectionOptions selection;

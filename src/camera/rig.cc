@@ -118,6 +118,11 @@ Rig WithTimeOffsetsFrom(const Rig& rig, double time) {
   return out;
 }
 
+Eigen::Isometry3d EstimatedToFrameTime(double estimation_time, const Vector6d& twist_body) {
+  if (estimation_time == 0.0) return Eigen::Isometry3d::Identity();
+  return SE3Exp(-estimation_time * twist_body);
+}
+
 Eigen::Isometry3d RigidTransformFromRowMajor(const std::vector<double>& m, const std::string& where) {
   if (m.size() != 16) throw InputError(where + ": expected 16 numbers");
   Eigen::Matrix4d M;

@@ -75,6 +75,11 @@ double CaptureMidpoint(const Rig& rig);
 // relative to the frame time) instead: time_offset_s - time each.
 Rig WithTimeOffsetsFrom(const Rig& rig, double time);
 
+// The body estimated at `estimation_time` (s, relative to the frame time) ->
+// the body at the frame time, along `twist_body`: T_w_b(frame time) =
+// T_w_b(estimation time) x this = Exp(-estimation_time twist).
+Eigen::Isometry3d EstimatedToFrameTime(double estimation_time, const Vector6d& twist_body);
+
 // Reads rig.yaml; masks are loaded from files relative to its folder. Raises
 // InputError on a missing file, unknown key, non-finite number, non-rigid
 // transform, non-positive size or focal length, or a mask of the wrong size.

@@ -38,9 +38,7 @@ Odometry::Odometry(const Rig& rig, const OdometryOptions& options)
       mapper_(rig_, options.ba, options.window_size, options.run_ba && options.mapping_thread) {}
 
 Eigen::Isometry3d Odometry::EstimatedToFrameTime(const Vector6d& twist) const {
-  // T_w_b(t) = T_w_b(t_estimated) Exp((t - t_estimated) twist), t the frame time.
-  if (estimation_time_ == 0.0) return Eigen::Isometry3d::Identity();
-  return SE3Exp(-estimation_time_ * CaptureTwist(twist));
+  return pdlvo::EstimatedToFrameTime(estimation_time_, CaptureTwist(twist));
 }
 
 Vector6d Odometry::MotionTo(const StampedPose& now) const {

@@ -185,6 +185,8 @@ TEST(Rig, OffsetsFromTheCaptureMidpointPlaceTheCamerasAlike) {
   Vector6d twist;
   twist << 9.0, 0.5, -0.2, 0.02, -0.03, 0.4;
   const Eigen::Isometry3d T_frame_mid = SE3Exp(midpoint * twist);
+  EXPECT_LT((EstimatedToFrameTime(midpoint, twist).matrix() - T_frame_mid.inverse().matrix()).norm(), 1e-12);
+  EXPECT_TRUE(EstimatedToFrameTime(0.0, twist).isApprox(Eigen::Isometry3d::Identity()));
   const std::vector<Eigen::Isometry3d> at_frame = CaptureExtrinsics(rig, twist);
   const std::vector<Eigen::Isometry3d> at_mid = CaptureExtrinsics(from_midpoint, twist);
   for (int c = 0; c < rig.num_cameras(); ++c)

@@ -23,25 +23,31 @@ FRAMES = 12  # 1.2 s, the car accelerating from rest to about 2.5 m/s
 
 @unittest.skipUnless(os.path.isdir(REAL), f"the real PandaSet piece is not at {REAL} (see docs/datasets.md, PandaSet)")
 class PandasetTracking(unittest.TestCase):
-    def test_first_frames_at_half_size_track_to_centimetres(self):
+    def convert_and_run(self, what, convert_flags, run_flags):
+        """Converts frames of the real piece, runs pdlvo_run on them, prints and returns its metrics.json."""
         with tempfile.TemporaryDirectory(prefix="pdlvo_pandaset_") as tmp:
             seq = os.path.join(tmp, "seq")
-            subprocess.run([sys.executable, SCRIPT, f"--sequence={REAL}", f"--out={seq}", "--downscale=2",
-                            f"--frames=0:{FRAMES - 1}"], check=True, stdout=subprocess.DEVNULL)
+            subprocess.run([sys.executable, SCRIPT, f"--sequence={REAL}", f"--out={seq}"] + convert_flags,
+                           check=True, stdout=subprocess.DEVNULL)
             out = os.path.join(tmp, "out")
-            run = subprocess.run([PDLVO_RUN, f"--sequence={seq}", f"--out={out}"], capture_output=True, text=True)
+            run = subprocess.run([PDLVO_RUN, f"--sequence={seq}", f"--out={out}"] + run_flags,
+                                 capture_output=True, text=True)
             self.assertEqual(run.returncode, 0, run.stderr)
             with open(os.path.join(out, "metrics.json")) as f:
                 metrics = json.load(f)
-            print(f"PandaSet frames 0-{FRAMES - 1} at half size: {metrics['tracked_frames']}/{metrics['frames']} "
-                  f"tracked, ATE {metrics['ate_rmse_m']:.4f} m ({metrics['ate_percent']:.2f}% of "
-                  f"{metrics['gt_path_length_m']:.2f} m)")
-            self.assertEqual(metrics["frames"], FRAMES)
-            self.assertEqual(metrics["tracked_frames"], FRAMES)
-            self.assertLess(metrics["ate_rmse_m"], 0.03)
-            # The LiDAR gives the scale: the path is not shrunk or stretched.
-            estimated = metrics["path_length_m"]
-            self.assertLess(abs(estimated - metrics["gt_path_length_m"]), 0.05 * metrics["gt_path_length_m"])
+        print(f"PandaSet {what}: {metrics['tracked_frames']}/{metrics['frames']} tracked, "
+              f"ATE {metrics['ate_rmse_m']:.4f} m ({metrics['ate_percent']:.2f}% of {metrics['gt_path_length_m']:.2f} m)")
+        return metrics
+
+    def test_first_frames_at_half_size_track_to_centimetres(self):
+        metrics = self.convert_and_run(f"frames 0-{FRAMES - 1} at half size",
+                                       ["--downscale=2", f"--frames=0:{FRAMES - 1}"], [])
+        self.assertEqual(metrics["frames"], FRAMES)
+        self.assertEqual(metrics["tracked_frames"], FRAMES)
+        self.assertLess(metrics["ate_rmse_m"], 0.03)
+        # The LiDAR gives the scale: the path is not shrunk or stretched.
+        estimated = metrics["path_length_m"]
+        self.assertLess(abs(estimated - metrics["gt_path_length_m"]), 0.05 * metrics["gt_path_length_m"])
 
     def test_fastest_frames_at_full_size_track_from_a_moving_start(self):
         # Frames 24-35, 4-5 m/s, starting in motion: the cameras fire 19-100 ms before the frame time, so the
@@ -49,21 +55,10 @@ class PandasetTracking(unittest.TestCase):
         # first one once the motion is known). Before that the last frame was lost (63.6% inliers over all
         # blocks, 69% over the same-camera ones) and the ATE was 1.5 cm; with the first pose left where the
         # body was estimated, 5.7 cm.
-        with tempfile.TemporaryDirectory(prefix="pdlvo_pandaset_") as tmp:
-            seq = os.path.join(tmp, "seq")
-            subprocess.run([sys.executable, SCRIPT, f"--sequence={REAL}", f"--out={seq}", "--frames=24:35"],
-                           check=True, stdout=subprocess.DEVNULL)
-            out = os.path.join(tmp, "out")
-            run = subprocess.run([PDLVO_RUN, f"--sequence={seq}", f"--out={out}", "--sequential"],
-                                 capture_output=True, text=True)
-            self.assertEqual(run.returncode, 0, run.stderr)
-            with open(os.path.join(out, "metrics.json")) as f:
-                metrics = json.load(f)
-            print(f"PandaSet frames 24-35 at full size: {metrics['tracked_frames']}/{metrics['frames']} tracked, "
-                  f"ATE {metrics['ate_rmse_m']:.4f} m ({metrics['ate_percent']:.2f}% of "
-                  f"{metrics['gt_path_length_m']:.2f} m)")
-            self.assertEqual(metrics["tracked_frames"], 12)
-            self.assertLess(metrics["ate_rmse_m"], 0.02)
+        metrics = self.convert_and_run("frames 24-35 at full size", ["--frames=24:35"], ["--sequential"])
+        self.assertEqual(metrics["frames"], 12)
+        self.assertEqual(metrics["tracked_frames"], 12)
+        self.assertLess(metrics["ate_rmse_m"], 0.02)
 
 
 if __name__ == "__main__":
