@@ -6,20 +6,22 @@
 //   p_cj = d K_j^-1 [u; 1],   p_bk = T_b_cj p_cj   (in the host body frame),
 // a body pose moves it to the target body frame, p_bf = T_bf_bk p_bk, and
 //   p_cl = T_cl_b p_bf,  u' = pi_l(p_cl),
-//   r_m = I_l(u' + o_m) - (a I_j(u + o_m) + b),   m = 1..N,
+//   r_m = w_m (I_l(u' + o_m) - (a I_j(u + o_m) + b)),   m = 1..N,
 // with o_m the pattern offsets in pixels of the pyramid level in use (the
-// pattern is applied around the projected centre, as DSO does). Where the
-// host and target views differ much (another camera of the rig), the
-// pattern can be warped: o_m in the target becomes A o_m, A = d u' / d u the
-// local map of the host image into the target image of a patch at the
-// host depth (PatternWarp), fixed while the problem is solved.
+// pattern is applied around the projected centre, as DSO does) and w_m a
+// fixed weight per pattern pixel (GradientWeight: DSO's down-weighting of
+// pixels on strong host gradients, where a small misalignment or blur moves
+// the intensity most; 1 by default). Where the host and target views differ
+// much (another camera of the rig), the pattern can be warped: o_m in the
+// target becomes A o_m, A = d u' / d u the local map of the host image into
+// the target image of a patch at the host depth (PatternWarp), fixed while
+// the problem is solved.
 //
 // Leaving the image must not lower the cost: when p_cl is behind the camera
 // (z < kMinDepth), or any pattern pixel falls outside the target image or its
 // mask, residual m is OutsideResidual(m), with zero derivative. By default it
-// is max(|a h_m + b|, |255 - a h_m - b|), the largest |I - (a h_m + b)| any
-// target intensity I in [0, 255] can give, so no in-image residual costs
-// more. A problem may instead freeze the block's residuals at the start of a
+// is w_m max(|a h_m + b|, |255 - a h_m - b|), the largest |r_m| any target
+// intensity I in [0, 255] can give, so no in-image residual costs more. A problem may instead freeze the block's residuals at the start of a
 // solve (SetOutsideResiduals): leaving then neither lowers the cost below where
 // the block started nor blocks every step that pushes a point over an image
 // edge with a huge jump. The problems drop such blocks at the next
@@ -93,8 +95,15 @@ struct PhotometricObservation {
   Eigen::Matrix<double, 2, N> target_offsets = Eigen::Matrix<double, 2, N>::Zero();
   bool warped = false;
   double a = 1.0, b = 0.0;  // brightness: target ~ a * host + b
+  std::array<double, N> weights = UnitWeights();  // w_m, positive
   std::array<double, N> frozen_outside{};
   bool has_frozen_outside = false;
+
+  static std::array<double, N> UnitWeights() {
+    std::array<double, N> w;
+    w.fill(1.0);
+    return w;
+  }
 
   // The point in the host body frame, p_bk.
   Eigen::Vector3d HostPointInBody() const {
@@ -111,11 +120,12 @@ struct PhotometricObservation {
     warped = true;
   }
 
-  // The residual of pattern pixel m when the point is outside (see above).
+  // The residual of pattern pixel m when the point is outside (see above),
+  // weighted like the others.
   double OutsideResidual(int m) const {
     if (has_frozen_outside) return frozen_outside[m];
     const double predicted = a * host_intensities[m] + b;
-    return std::max(std::abs(predicted), std::abs(kMaxIntensity - predicted));
+    return weights[m] * std::max(std::abs(predicted), std::abs(kMaxIntensity - predicted));
   }
 
   void SetOutsideResiduals(const std::array<double, N>& residuals) {
@@ -185,7 +195,7 @@ struct PhotometricObservation {
       for (int m = 0; m < N; ++m) {
         const Eigen::Vector2d o = TargetOffset(m);
         const T sample = (*target_image)(uv.x() + T(o.x()), uv.y() + T(o.y()));
-        residuals[m] = sample - T(a * host_intensities[m] + b);
+        residuals[m] = T(weights[m]) * (sample - T(a * host_intensities[m] + b));
       }
       return true;
     }
@@ -212,11 +222,11 @@ struct PhotometricObservation {
       if (B != nullptr) B->setZero();
       return false;
     }
-    for (int m = 0; m < N; ++m) residuals[m] = values[m] - (a * host_intensities[m] + b);
+    for (int m = 0; m < N; ++m) residuals[m] = weights[m] * (values[m] - (a * host_intensities[m] + b));
     if (G != nullptr) {
       for (int m = 0; m < N; ++m) {
-        (*G)(m, 0) = du[m];
-        (*G)(m, 1) = dv[m];
+        (*G)(m, 0) = weights[m] * du[m];
+        (*G)(m, 1) = weights[m] * dv[m];
       }
     }
     if (B != nullptr) *B = target_camera.ProjectJacobian(p_cl) * R_cl_b;  // ProjectionJacobian(p_bf), p_cl at hand
@@ -238,6 +248,15 @@ struct PhotometricObservation {
     return target_camera.ProjectJacobian(R_cl_b * p_bf + T_targetcam_body.translation()) * R_cl_b;
   }
 };
+
+// DSO's gradient-dependent weight of a pattern pixel whose host image
+// gradient is g, as the factor on its residual: sqrt(c^2 / (c^2 + |g|^2)),
+// so that its squared residual is weighted by c^2 / (c^2 + |g|^2). c <= 0:
+// unweighted (1).
+inline double GradientWeight(double c, double du, double dv) {
+  if (c <= 0.0) return 1.0;
+  return std::sqrt(c * c / (c * c + du * du + dv * dv));
+}
 
 // The local map A = d u' / d u of host pixels into the target image, for a
 // patch at constant host depth (p_c = depth K^-1 [u; 1]): A = d pi(p_t) / d p_t

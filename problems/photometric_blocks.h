@@ -117,20 +117,24 @@ struct HostSample {
   double depth = 1.0;                               // z in the host camera at its capture time
   Eigen::Vector3d p_body = Eigen::Vector3d::Zero();  // in the host body frame at the frame's time
   std::array<double, N> intensities{};
+  std::array<double, N> weights{};  // GradientWeight of each pattern pixel
 };
 
-// The host sample of a point in `view` at `level`; false where a pattern
-// pixel leaves the host image or its mask.
+// The host sample of a point in `view` at `level`, its pattern pixels
+// weighted by GradientWeight(gradient_weight, host gradient) (0: unweighted);
+// false where a pattern pixel leaves the host image or its mask.
 template <int N>
 bool SampleHost(const CameraView& view, int camera, const Eigen::Vector2d& pixel, double depth, int level,
-                HostSample<N>* sample) {
+                double gradient_weight, HostSample<N>* sample) {
   const Pattern<N> pattern = PatternOf<N>();
   const Eigen::Vector2d uk = PinholeCamera::ToLevel(pixel, level);
   for (int m = 0; m < N; ++m) {
     const Eigen::Vector2d q = uk + pattern[m].template cast<double>();
     if (!view.image.InBounds(q.x(), q.y())) return false;
     if (view.mask != nullptr && !BilinearTapsValid(*view.mask, q.x(), q.y())) return false;
-    sample->intensities[m] = view.image(q.x(), q.y());
+    double du, dv;
+    view.image.Evaluate(q.x(), q.y(), &sample->intensities[m], &du, &dv);
+    sample->weights[m] = GradientWeight(gradient_weight, du, dv);
   }
   sample->camera = camera;
   sample->pixel = pixel;
@@ -194,6 +198,7 @@ bool AddCandidate(const HostSample<N>& host, const CameraView& host_view, const 
     blocks->pop_back();
     return false;
   }
+  obs.weights = host.weights;  // after the target values, which are unweighted intensities
   block.host_pose = host_pose;
   block.target_pose = target_pose;
   block.pair = pair;
@@ -276,7 +281,8 @@ void FinishSelection(const BlockSelectionOptions& options, bool estimate, std::v
     b.obs.a = ab.a;
     b.obs.b = ab.b;
     std::array<double, N> r;
-    for (int m = 0; m < N; ++m) r[m] = b.target_values[m] - (ab.a * b.obs.host_intensities[m] + ab.b);
+    for (int m = 0; m < N; ++m)
+      r[m] = b.obs.weights[m] * (b.target_values[m] - (ab.a * b.obs.host_intensities[m] + ab.b));
     b.obs.SetOutsideResiduals(r);
   }
 }

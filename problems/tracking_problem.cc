@@ -20,11 +20,13 @@ BlockForm FormOf(const TrackingOptions& options) {
 }
 
 // The host samples of the keyframe's points in the cameras in use, per level
-// (empty where the pattern leaves the host image or mask).
+// (empty where the pattern leaves the host image or mask), weighted by the
+// host gradient (GradientWeight(gradient_weight)) at the levels below
+// `weighted_below`.
 template <int N>
 std::vector<std::vector<std::optional<HostSample<N>>>> SampleKeyframe(
     const std::vector<DepthPoint>& points, const std::vector<std::vector<CameraView>>& views,
-    const std::vector<int>& cameras) {
+    const std::vector<int>& cameras, double gradient_weight, int weighted_below) {
   std::vector<std::vector<std::optional<HostSample<N>>>> hosts;
   hosts.reserve(points.size());
   for (const DepthPoint& dp : points) {
@@ -33,7 +35,9 @@ std::vector<std::vector<std::optional<HostSample<N>>>> SampleKeyframe(
     auto& per_level = hosts.emplace_back(views.size());
     for (std::size_t k = 0; k < views.size(); ++k) {
       HostSample<N> sample;
-      if (SampleHost(views[k][dp.camera], dp.camera, dp.pixel, dp.depth, static_cast<int>(k), &sample))
+      const int level = static_cast<int>(k);
+      if (SampleHost(views[k][dp.camera], dp.camera, dp.pixel, dp.depth, level,
+                     level < weighted_below ? gradient_weight : 0.0, &sample))
         per_level[k] = sample;
     }
   }
@@ -58,6 +62,7 @@ void Summarise(const std::vector<PhotometricBlock<N>>& blocks,
     b.obs.Residuals(Eigen::Vector3d(T * hosts[b.point][level]->p_body), r);
     double block_sq = 0.0;
     for (int m = 0; m < N; ++m) {
+      r[m] /= b.obs.weights[m];  // the figures are in intensity units
       block_sq += r[m] * r[m];
       const double target = r[m] + b.obs.a * b.obs.host_intensities[m] + b.obs.b;
       pair_sum[b.pair] += target;
@@ -139,9 +144,11 @@ void Tracker::SetKeyframe(const std::vector<ImagePyramid>& pyramids, const std::
   hosts8_.clear();
   hosts1_.clear();
   if (options_.pattern_size == 8) {
-    hosts8_ = SampleKeyframe<8>(points, keyframe_views_, cameras_);
+    hosts8_ = SampleKeyframe<8>(points, keyframe_views_, cameras_, options_.gradient_weight,
+                                options_.single_selection_below);
   } else {
-    hosts1_ = SampleKeyframe<1>(points, keyframe_views_, cameras_);
+    hosts1_ = SampleKeyframe<1>(points, keyframe_views_, cameras_, options_.gradient_weight,
+                                options_.single_selection_below);
   }
   std::fill(brightness_.begin(), brightness_.end(), Brightness());
 }

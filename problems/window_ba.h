@@ -44,6 +44,11 @@ struct WindowKeyframe {
 struct WindowBAOptions {
   std::string loss = "huber";
   double loss_scale = 9.0;
+  // c of DSO's gradient-dependent weight c^2 / (c^2 + |grad|^2) on each
+  // pattern pixel's squared residual, from the host image's gradient at the
+  // level in use (GradientWeight), at every level (the window starts from
+  // tracked poses); 0: unweighted. DSO's 50.
+  double gradient_weight = 50.0;
   int max_levels = 3;           // coarse to fine from this level down to 0
   int iterations_per_level = 10;
   int reselections = 2;

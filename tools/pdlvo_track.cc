@@ -171,6 +171,9 @@ int main(int argc, char** argv) {
     print_pairs("inliers %", 100.0 * r.pair_inlier_fraction, " %5.0f");
     pdlvo::JsonObjectWriter json;
     json.AddBool("success", r.success);
+    const Eigen::Vector3d t_cur_kf = r.T_cur_kf.translation();
+    json.AddRaw("t_cur_kf_m", "[" + pdlvo::ExactNumberText(t_cur_kf.x()) + ", " + pdlvo::ExactNumberText(t_cur_kf.y()) +
+                                  ", " + pdlvo::ExactNumberText(t_cur_kf.z()) + "]");
     if (reader.ground_truth()) {
       const Eigen::Isometry3d d = GroundTruthMotion(reader, FLAGS_keyframe, FLAGS_frame).inverse() * r.T_cur_kf;
       const double trans = d.translation().norm();

@@ -43,6 +43,7 @@ void ReadTracking(StrictYamlMap& map, TrackingOptions* o) {
   }
   o->loss = ReadLossName(map, o->loss);
   o->loss_scale = map.GetPositiveDouble("loss_scale", o->loss_scale);
+  o->gradient_weight = map.GetDoubleInRange("gradient_weight", o->gradient_weight, 0.0, 1e9);
   o->pattern_size = map.GetInt("pattern_size", o->pattern_size);
   if (o->pattern_size != 8 && o->pattern_size != 1) map.Fail("pattern_size", "must be 8 or 1");
   o->pattern_warp = map.GetString("pattern_warp", o->pattern_warp);
@@ -69,6 +70,7 @@ void ReadTracking(StrictYamlMap& map, TrackingOptions* o) {
 void ReadBA(StrictYamlMap& map, WindowBAOptions* o) {
   o->loss = ReadLossName(map, o->loss);
   o->loss_scale = map.GetPositiveDouble("loss_scale", o->loss_scale);
+  o->gradient_weight = map.GetDoubleInRange("gradient_weight", o->gradient_weight, 0.0, 1e9);
   o->max_levels = map.GetIntInRange("max_levels", o->max_levels, 1, kIntMax);
   o->iterations_per_level = map.GetIntInRange("iterations_per_level", o->iterations_per_level, 1, kIntMax);
   o->reselections = map.GetIntInRange("reselections", o->reselections, 1, kIntMax);
@@ -150,6 +152,7 @@ void WriteTracking(const TrackingOptions& o, YAML::Emitter& out) {
   out << YAML::Key << "cameras" << YAML::Value << YAML::Flow << o.cameras;
   PutString(out, "loss", o.loss);
   Put(out, "loss_scale", o.loss_scale);
+  Put(out, "gradient_weight", o.gradient_weight);
   Put(out, "pattern_size", o.pattern_size);
   PutString(out, "pattern_warp", o.pattern_warp);
   Put(out, "max_levels", o.max_levels);
@@ -175,6 +178,7 @@ void WriteBA(const WindowBAOptions& o, YAML::Emitter& out) {
   out << YAML::Key << "ba" << YAML::Value << YAML::BeginMap;
   PutString(out, "loss", o.loss);
   Put(out, "loss_scale", o.loss_scale);
+  Put(out, "gradient_weight", o.gradient_weight);
   Put(out, "max_levels", o.max_levels);
   Put(out, "iterations_per_level", o.iterations_per_level);
   Put(out, "reselections", o.reselections);

@@ -272,6 +272,41 @@ TEST(PhotometricFactor, HandComputedCase) {
   }
 }
 
+// Weights scale each pattern pixel's residual and Jacobian row, inside the
+// image and outside it, and nothing else.
+TEST(PhotometricFactor, WeightsScaleEachPixelsResidualAndJacobianRow) {
+  const TestScene scene;
+  std::mt19937 rng(77);
+  int inside = 0;
+  for (int trial = 0; trial < 50; ++trial) {
+    const Eigen::Isometry3d T = RandomMotion(rng);
+    auto unit = RandomObservation<8>(rng, scene, trial % 5, (trial + 1) % 5, T, DsoPattern8());
+    unit.weights = PhotometricObservation<8>::UnitWeights();
+    auto weighted = unit;
+    for (int m = 0; m < 8; ++m) weighted.weights[m] = 0.1 * (m + 1);
+    // Every fifth trial far off the pose, where the point leaves the image.
+    const Eigen::Isometry3d at = trial % 5 == 0 ? MakeIsometry(Eigen::Quaterniond::Identity(),
+                                                                Eigen::Vector3d(0, 0, -50)) * T
+                                                : T;
+    const auto x = PoseToVector(at);
+    const double* params[1] = {x.data()};
+    Eigen::Matrix<double, 8, 1> r1, rw;
+    Eigen::Matrix<double, 8, 7, Eigen::RowMajor> J1, Jw;
+    double* j1[1] = {J1.data()};
+    double* jw[1] = {Jw.data()};
+    ASSERT_TRUE(MakeTrackingFactor<8>(unit)->Evaluate(params, r1.data(), j1));
+    ASSERT_TRUE(MakeTrackingFactor<8>(weighted)->Evaluate(params, rw.data(), jw));
+    for (int m = 0; m < 8; ++m) {
+      EXPECT_NEAR(rw[m], weighted.weights[m] * r1[m], 1e-12 * std::max(1.0, std::abs(r1[m]))) << trial << " " << m;
+      EXPECT_LT((Jw.row(m) - weighted.weights[m] * J1.row(m)).norm(), 1e-12 * std::max(1.0, J1.row(m).norm()));
+      EXPECT_DOUBLE_EQ(weighted.OutsideResidual(m), weighted.weights[m] * unit.OutsideResidual(m));
+    }
+    inside += J1.norm() > 0.0;
+  }
+  EXPECT_GT(inside, 30);
+  EXPECT_LT(inside, 50);  // the far-off trials were outside
+}
+
 TEST(PhotometricFactor, TrackingEqualsBAWithHostIdentityAndTargetInverse) {
   // T_bf_bk = T_w_bf^-1 T_w_bk: with T_w_bk = I, T_w_bf = T_cur_kf^-1.
   const TestScene scene;

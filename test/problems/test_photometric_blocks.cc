@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "io/sequence.h"
@@ -24,6 +25,39 @@ PhotometricBlock<8> BlockWithBrightness(std::mt19937& rng, int pair, double gain
     b.target_values[m] = gain * b.obs.host_intensities[m] + offset;
   }
   return b;
+}
+
+// DSO's gradient weight from the host image: on a ramp of slope g every
+// pattern pixel's weight is sqrt(c^2 / (c^2 + g^2)); on a flat image, or with
+// c = 0, it is 1. The weights do not change the host intensities.
+TEST(PhotometricBlocks, HostWeightsFollowTheHostGradient) {
+  const int width = 64, height = 48;
+  const auto ramp = [&](double gu, double gv) {
+    ImageF image(height, width);
+    for (int v = 0; v < height; ++v)
+      for (int u = 0; u < width; ++u) image(v, u) = static_cast<float>(20.0 + gu * u + gv * v);
+    return image;
+  };
+  const ImageF steep = ramp(3.0, 4.0), flat = ramp(0.0, 0.0);
+  CameraView view;
+  view.available = true;
+  view.intrinsics = view.intrinsics0 = PinholeCamera{width, height, 50.0, 50.0, 31.5, 23.5};
+  const Eigen::Vector2d pixel(20.25, 30.5);
+  for (const double c : {0.0, 5.0, 50.0}) {
+    view.image = ImageSampler(steep);
+    HostSample<8> weighted, unweighted;
+    ASSERT_TRUE(SampleHost(view, 0, pixel, 4.0, 0, c, &weighted));
+    ASSERT_TRUE(SampleHost(view, 0, pixel, 4.0, 0, 0.0, &unweighted));
+    const double expected = c > 0.0 ? std::sqrt(c * c / (c * c + 25.0)) : 1.0;  // |g| = 5
+    for (int m = 0; m < 8; ++m) {
+      EXPECT_NEAR(weighted.weights[m], expected, 1e-6) << "c " << c << " pixel " << m;
+      EXPECT_EQ(unweighted.weights[m], 1.0);
+      EXPECT_EQ(weighted.intensities[m], unweighted.intensities[m]);
+    }
+    view.image = ImageSampler(flat);
+    ASSERT_TRUE(SampleHost(view, 0, pixel, 4.0, 0, c, &weighted));
+    for (int m = 0; m < 8; ++m) EXPECT_EQ(weighted.weights[m], 1.0);
+  }
 }
 
 // The brightness is estimated before outliers are judged: a pair whose

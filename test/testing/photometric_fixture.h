@@ -57,13 +57,14 @@ struct TestScene {
 };
 
 // An observation of a point that lands inside the target image at pose
-// T_bf_bk: sampled from the target side, so cross-camera pairs work too.
+// T_bf_bk: sampled from the target side, so cross-camera pairs work too. Its
+// pattern pixels carry weights in [0.2, 1], as the gradient weight gives.
 template <int N>
 PhotometricObservation<N> RandomObservation(std::mt19937& rng, const TestScene& scene, int host_cam, int target_cam,
                                             const Eigen::Isometry3d& T_bf_bk,
                                             const Pattern<N>& pattern) {
   std::uniform_real_distribution<double> U(15, kWidth - 16), V(15, kHeight - 16), D(2.0, 20.0), I(0, 255),
-      A(0.8, 1.2), B(-10, 10);
+      A(0.8, 1.2), B(-10, 10), W(0.2, 1.0);
   PhotometricObservation<N> obs;
   obs.host_camera = Camera();
   obs.target_camera = Camera();
@@ -74,6 +75,7 @@ PhotometricObservation<N> RandomObservation(std::mt19937& rng, const TestScene& 
   obs.a = A(rng);
   obs.b = B(rng);
   for (int m = 0; m < N; ++m) obs.host_intensities[m] = I(rng);
+  for (int m = 0; m < N; ++m) obs.weights[m] = W(rng);
   for (;;) {
     const Eigen::Vector3d p_cl = obs.target_camera.Unproject(Eigen::Vector2d(U(rng), V(rng)), D(rng));
     const Eigen::Vector3d p_bk = T_bf_bk.inverse() * (obs.T_targetcam_body.inverse() * p_cl);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -78,7 +79,7 @@ RunResult RunTrack(const std::string& args) {
 // The cameras' capture times follow the body's motion given by --twist: the
 // ground truth's steps (each frame's cameras fire within the step before
 // it), the initial guess over the two frames, or none (every camera at the
-// frame time). Measured: 1.10 cm, 1.90 cm and 1.23 cm; on PandaSet's
+// frame time). Measured: 0.95 cm, 1.70 cm and 0.95 cm; on PandaSet's
 // real rig, whose body pitches at up to 3.5 degrees per second, the ground
 // truth's steps bring frame 35 from 1.6 cm / 0.20 degrees to 0.2 cm / 0.04
 // degrees (docs/measurements.md).
@@ -93,9 +94,22 @@ TEST(PdlvoTrack, CameraTriggerTimesFollowTheMotion) {
   std::printf("staggered car_speed, frame 17 against 16: error %.4f m (--twist=gt), %.4f m (init), %.4f m (none)\n",
               gt_error, init_error, none_error);
   EXPECT_LT(gt_error, 0.02);
-  // Each choice reaches the problem.
-  EXPECT_GT(std::abs(init_error - gt_error), 1e-3);
-  EXPECT_GT(std::abs(none_error - gt_error), 1e-3);
+  // Each choice reaches the problem: the estimates part by more than a
+  // millimetre, even where their errors come out alike.
+  const auto translation = [](const RunResult& r) {
+    const std::size_t at = r.json_text.find("\"t_cur_kf_m\": [");
+    double x = 0, y = 0, z = 0;
+    EXPECT_NE(at, std::string::npos) << r.json_text;
+    if (at != std::string::npos) {
+      EXPECT_EQ(std::sscanf(r.json_text.c_str() + at, "\"t_cur_kf_m\": [%lf, %lf, %lf]", &x, &y, &z), 3);
+    }
+    return Eigen::Vector3d(x, y, z);
+  };
+  const Eigen::Vector3d t_gt = translation(gt), t_init = translation(init), t_none = translation(none);
+  std::printf("estimates part by %.4f m (init) and %.4f m (none) from --twist=gt\n", (t_init - t_gt).norm(),
+              (t_none - t_gt).norm());
+  EXPECT_GT((t_init - t_gt).norm(), 1e-3);
+  EXPECT_GT((t_none - t_gt).norm(), 1e-3);
 }
 
 TEST(PdlvoTrack, ReportsEveryPairsFigures) {
