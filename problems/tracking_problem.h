@@ -39,11 +39,12 @@ struct TrackingOptions {
   // c of DSO's gradient-dependent weight c^2 / (c^2 + |grad|^2) on each
   // pattern pixel's squared residual, from the host image's gradient at the
   // level in use (GradientWeight), at the refining levels below
-  // single_selection_below; 0: unweighted. DSO's 50. The coarser levels stay
+  // single_selection_below; 0: unweighted. The coarser levels stay
   // unweighted: there the track still has to find its basin, and the strong
-  // edges are what pull it in (weighted there too, fast_turns at half size
-  // went from 1.38% to 5.85% ATE, docs/measurements.md).
-  double gradient_weight = 50.0;
+  // edges are what pull it in. Off by default: weighted, tracking gains on
+  // the synthetic suite and loses on PandaSet at half size
+  // (docs/measurements.md, "DSO's gradient weight").
+  double gradient_weight = 0.0;
   int pattern_size = 8;              // 8 (DSO) or 1
   // Which blocks warp the pattern into the target image (PatternWarp,
   // factors/photometric_observation.h) instead of shifting it unchanged as

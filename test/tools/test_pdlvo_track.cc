@@ -79,7 +79,7 @@ RunResult RunTrack(const std::string& args) {
 // The cameras' capture times follow the body's motion given by --twist: the
 // ground truth's steps (each frame's cameras fire within the step before
 // it), the initial guess over the two frames, or none (every camera at the
-// frame time). Measured: 0.95 cm, 1.70 cm and 0.95 cm; on PandaSet's
+// frame time). Measured: 1.10 cm, 1.90 cm and 1.23 cm; on PandaSet's
 // real rig, whose body pitches at up to 3.5 degrees per second, the ground
 // truth's steps bring frame 35 from 1.6 cm / 0.20 degrees to 0.2 cm / 0.04
 // degrees (docs/measurements.md).
@@ -95,7 +95,8 @@ TEST(PdlvoTrack, CameraTriggerTimesFollowTheMotion) {
               gt_error, init_error, none_error);
   EXPECT_LT(gt_error, 0.02);
   // Each choice reaches the problem: the estimates part by more than a
-  // millimetre, even where their errors come out alike.
+  // millimetre (measured 11.8 mm and 4.5 mm), even where their errors may come
+  // out alike.
   const auto translation = [](const RunResult& r) {
     const std::size_t at = r.json_text.find("\"t_cur_kf_m\": [");
     double x = 0, y = 0, z = 0;
