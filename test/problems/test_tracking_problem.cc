@@ -79,6 +79,36 @@ TEST(TrackingProblem, CampusFromIdentityIsAccurate) {
   EXPECT_LT(Median(rot), 0.05);
 }
 
+// With the gradient weight (off by default), tracking from the ground truth
+// stays accurate, and it reports its figures in intensity units: at nearly
+// the same pose, the weighted and the unweighted track give the same verdict
+// figures. (From identity, the weighted track of keyframe 8 ends 8.5 cm off
+// in a minimum the verdict accepts, one reason the weight is off in
+// tracking.)
+TEST(TrackingProblem, GradientWeightKeepsAccuracyAndReportsIntensities) {
+  const Sequence& seq = Campus();
+  TrackingOptions weighted_options;
+  weighted_options.gradient_weight = 50.0;
+  Tracker weighted(seq.reader->rig(), weighted_options), unweighted(seq.reader->rig(), TrackingOptions());
+  // Nearly the same pose for both: the unweighted track starts where the
+  // weighted one ended, and stays within 3 mm of it.
+  for (int k = 0; k + 1 < 12; k += 4) {
+    weighted.SetKeyframe(seq.pyramids[k], seq.points[k]);
+    unweighted.SetKeyframe(seq.pyramids[k], seq.points[k]);
+    const TrackingResult w = weighted.Track(seq.pyramids[k + 1], seq.GroundTruth(k, k + 1));
+    ASSERT_TRUE(w.success) << "keyframe " << k << ": " << w.failure;
+    const Errors e = ErrorOf(w.T_cur_kf, seq.GroundTruth(k, k + 1));
+    EXPECT_LT(e.trans_m, 0.01) << "keyframe " << k;
+    EXPECT_LT(e.rot_deg, 0.05) << "keyframe " << k;
+    const TrackingResult u = unweighted.Track(seq.pyramids[k + 1], w.T_cur_kf);
+    ASSERT_TRUE(u.success) << u.failure;
+    EXPECT_LT(ErrorOf(u.T_cur_kf, w.T_cur_kf).trans_m, 0.003);
+    std::printf("keyframe %d: RMSE weighted track %.3f, unweighted from its pose %.3f; inliers %.3f, %.3f\n", k,
+                w.rmse, u.rmse, w.inlier_fraction, u.inlier_fraction);
+    EXPECT_NEAR(w.rmse, u.rmse, 0.05 * u.rmse);
+    EXPECT_NEAR(w.inlier_fraction, u.inlier_fraction, 0.03);
+  }
+}
 
 // The per-pair figures (pdlvo_track prints them) are the whole's, split: the
 // blocks add up, and the pairs' RMSE and inliers, weighted by their blocks,
