@@ -21,10 +21,11 @@
 // (z < kMinDepth), or any pattern pixel falls outside the target image or its
 // mask, residual m is OutsideResidual(m), with zero derivative. By default it
 // is w_m max(|a h_m + b|, |255 - a h_m - b|), the largest |r_m| any target
-// intensity I in [0, 255] can give, so no in-image residual costs more. A problem may instead freeze the block's residuals at the start of a
-// solve (SetOutsideResiduals): leaving then neither lowers the cost below where
-// the block started nor blocks every step that pushes a point over an image
-// edge with a huge jump. The problems drop such blocks at the next
+// intensity I in [0, 255] can give, so no in-image residual costs more. A
+// problem may instead freeze the block's residuals at the start of a solve
+// (SetOutsideResiduals): leaving then neither lowers the cost below where the
+// block started nor blocks every step that pushes a point over an image edge
+// with a huge jump. The problems drop such blocks at the next
 // re-linearisation.
 #include <ceres/jet.h>
 #include <glog/logging.h>

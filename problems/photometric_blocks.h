@@ -117,7 +117,8 @@ struct HostSample {
   double depth = 1.0;                               // z in the host camera at its capture time
   Eigen::Vector3d p_body = Eigen::Vector3d::Zero();  // in the host body frame at the frame's time
   std::array<double, N> intensities{};
-  std::array<double, N> weights{};  // GradientWeight of each pattern pixel
+  // GradientWeight of each pattern pixel (positive: the problems divide by it).
+  std::array<double, N> weights = PhotometricObservation<N>::UnitWeights();
 };
 
 // The host sample of a point in `view` at `level`, its pattern pixels
