@@ -3,6 +3,8 @@
 // Renders two campus_day frames once (a few seconds) before timing.
 #include <benchmark/benchmark.h>
 
+#include <sys/resource.h>
+
 #include <filesystem>
 #include <string>
 
@@ -50,10 +52,18 @@ void Run(benchmark::State& state, bool analytic, bool cross_view, const std::str
   Tracker tracker(s.rig, options);
   tracker.SetKeyframe(s.keyframe, s.points);
   TrackingResult r;
+  const auto minor_faults = [] {
+    rusage usage;
+    getrusage(RUSAGE_SELF, &usage);
+    return usage.ru_minflt;
+  };
+  const long faults_before = minor_faults();
   for (auto _ : state) {
     r = tracker.Track(s.current, Eigen::Isometry3d::Identity());
     benchmark::DoNotOptimize(r);
   }
+  // Fresh pages cost a fault each, which on a virtual machine costs microseconds.
+  state.counters["page_faults"] = static_cast<double>(minor_faults() - faults_before) / state.iterations();
   state.counters["iterations"] = r.iterations;
   state.counters["blocks"] = r.residuals;
   state.counters["success"] = r.success;
@@ -63,6 +73,13 @@ void Run(benchmark::State& state, bool analytic, bool cross_view, const std::str
   for (const TrackingLevelStats& level : r.levels) {
     state.counters["ms_L" + std::to_string(level.level)] = level.time_ms;
     state.counters["it_L" + std::to_string(level.level)] = level.iterations;
+    state.counters["blocks_L" + std::to_string(level.level)] = level.residuals;
+    const std::string L = std::to_string(level.level);
+    state.counters["sel_L" + L] = level.select_ms;
+    state.counters["bri_L" + L] = level.brightness_ms;
+    state.counters["bld_L" + L] = level.build_ms;
+    state.counters["ev_L" + L] = level.evaluate_ms;
+    state.counters["oth_L" + L] = level.solver_other_ms + level.linear_solve_ms;
     sum.time_ms += level.time_ms;
     sum.select_ms += level.select_ms;
     sum.brightness_ms += level.brightness_ms;

@@ -52,34 +52,58 @@ struct PhotometricLinearization {
 
 // The analytic tracking residual of one observation (x[0] = T_cur_kf).
 // Plain data, so that a batch can hold many (factors/square_root_batch.h).
+//
+// It is evaluated in the target camera: with the keyframe body seen from the
+// target camera, T_c = T_targetcam_body x (its Frame, which every residual of
+// the same target view shares, so a batch composes it once per view),
+//   p_cl = R_c p_bk + t_c,   d p_cl / d delta = R_c [I, -[p_bk]x],
+// and with P = d u' / d p_cl the factor D = [P R_c, -P R_c [p_bk]x], whose
+// rows are d^T and (p_bk x d)^T for each row d^T of P R_c.
 template <int N>
 struct TrackingResidual {
   static constexpr int kNumResiduals = N;
   static constexpr int kNumPoses = 1;
   using Linearization = PhotometricLinearization<N, 1>;
 
+  struct Frame {
+    Eigen::Matrix3d R;  // R_targetcam_kf
+    Eigen::Vector3d t;
+  };
+
   explicit TrackingResidual(const PhotometricObservation<N>& observation)
       : obs(observation), p_bk(observation.HostPointInBody()) {
     obs.CheckTarget();
   }
 
-  // The point in the target body frame at x.
-  Eigen::Vector3d TargetPoint(const PoseEvaluation* x) const { return x[0].R * p_bk + x[0].t; }
+  Frame MakeFrame(const PoseEvaluation* x) const {
+    const Eigen::Matrix3d& R_cl_b = obs.T_targetcam_body.linear();
+    return {R_cl_b * x[0].R, R_cl_b * x[0].t + obs.T_targetcam_body.translation()};
+  }
 
-  void Prefetch(const PoseEvaluation* x) const { obs.PrefetchTarget(TargetPoint(x)); }
+  // True if `other` composes the same Frame at every x.
+  bool SharesFrame(const TrackingResidual& other) const {
+    return obs.T_targetcam_body.matrix() == other.obs.T_targetcam_body.matrix();
+  }
+
+  // The point in the target camera.
+  Eigen::Vector3d CameraPoint(const Frame& frame) const { return frame.R * p_bk + frame.t; }
+
+  void Prefetch(const Frame& frame) const { obs.PrefetchInCamera(CameraPoint(frame)); }
 
   // Residuals, and their linearisation when `lin` is not null.
-  void Evaluate(const PoseEvaluation* x, double* residuals, Linearization* lin) const {
-    const Eigen::Matrix3d& R = x[0].R;
-    const Eigen::Vector3d p_bf = TargetPoint(x);
+  void Evaluate(const Frame& frame, double* residuals, Linearization* lin) const {
+    const Eigen::Vector3d p_cl = CameraPoint(frame);
     if (lin == nullptr) {
-      obs.ResidualsAndJacobian(p_bf, residuals, nullptr, nullptr);
+      obs.ResidualsInCamera(p_cl, residuals, nullptr, nullptr);
       return;
     }
-    Eigen::Matrix<double, 2, 3> B;
-    obs.ResidualsAndJacobian(p_bf, residuals, &lin->G, &B);  // G, B zero outside
-    lin->D.template leftCols<3>() = B * R;
-    lin->D.template rightCols<3>() = -lin->D.template leftCols<3>() * Hat(p_bk);
+    Eigen::Matrix<double, 2, 3> P;
+    obs.ResidualsInCamera(p_cl, residuals, &lin->G, &P);  // G, P zero outside
+    for (int row = 0; row < 2; ++row) {
+      const Eigen::Vector3d d = frame.R.transpose() * P.row(row).transpose();
+      lin->D.template block<1, 3>(row, 0) = d.transpose();
+      lin->D.template block<1, 3>(row, 3) = p_bk.cross(d).transpose();
+    }
   }
 
   PhotometricObservation<N> obs;
@@ -100,6 +124,11 @@ struct BAResidual {
   static constexpr int kNumPoses = 2;
   using Linearization = PhotometricLinearization<N, 2>;
 
+  // The poses themselves: BA residuals compose nothing per view.
+  struct Frame {
+    const PoseEvaluation* x;
+  };
+
   // first_estimates: host, target (pose storage, read here); null = the
   // current estimate.
   explicit BAResidual(const PhotometricObservation<N>& observation,
@@ -115,11 +144,14 @@ struct BAResidual {
     return f.R.transpose() * (k.R * p_bk + k.t - f.t);
   }
 
-  void Prefetch(const PoseEvaluation* x) const { obs.PrefetchTarget(TargetPoint(x[0], x[1])); }
+  Frame MakeFrame(const PoseEvaluation* x) const { return {x}; }
+  bool SharesFrame(const BAResidual&) const { return true; }
 
-  void Evaluate(const PoseEvaluation* x, double* residuals, Linearization* lin) const {
-    const PoseEvaluation& k = x[0];
-    const PoseEvaluation& f = x[1];
+  void Prefetch(const Frame& frame) const { obs.PrefetchTarget(TargetPoint(frame.x[0], frame.x[1])); }
+
+  void Evaluate(const Frame& frame, double* residuals, Linearization* lin) const {
+    const PoseEvaluation& k = frame.x[0];
+    const PoseEvaluation& f = frame.x[1];
     const Eigen::Vector3d p_bf = TargetPoint(k, f);
     if (lin == nullptr) {
       obs.ResidualsAndJacobian(p_bf, residuals, nullptr, nullptr);
@@ -166,12 +198,13 @@ class PhotometricFactor final : public ceres::SizedCostFunction<Residual::kNumRe
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
     std::array<PoseEvaluation, kPoses> x = MakePoses(parameters, std::make_index_sequence<kPoses>());
+    const typename Residual::Frame frame = residual_.MakeFrame(x.data());
     if (jacobians == nullptr) {
-      residual_.Evaluate(x.data(), residuals, nullptr);
+      residual_.Evaluate(frame, residuals, nullptr);
       return true;
     }
     typename Residual::Linearization lin;
-    residual_.Evaluate(x.data(), residuals, &lin);
+    residual_.Evaluate(frame, residuals, &lin);
     for (int b = 0; b < kPoses; ++b) {
       if (jacobians[b] == nullptr) continue;
       Eigen::Map<Eigen::Matrix<double, kN, 7, Eigen::RowMajor>> ambient(jacobians[b]);
@@ -242,8 +275,7 @@ enum class Differentiation { kAnalytic, kAutomatic };
 template <int N>
 std::unique_ptr<ceres::CostFunction> MakeTrackingFactor(const PhotometricObservation<N>& observation,
                                                         Differentiation differentiation = Differentiation::kAnalytic) {
-  if (differentiation == Differentiation::kAnalytic)
-    return std::make_unique<PhotometricTrackingFactor<N>>(observation);
+  if (differentiation == Differentiation::kAnalytic) return std::make_unique<PhotometricTrackingFactor<N>>(observation);
   return std::make_unique<ceres::AutoDiffCostFunction<TrackingResidualFunctor<N>, N, 7>>(
       new TrackingResidualFunctor<N>(observation));
 }

@@ -211,6 +211,16 @@ struct PhotometricObservation {
                             Eigen::Matrix<double, 2, 3>* B) const {
     const Eigen::Matrix3d& R_cl_b = T_targetcam_body.linear();
     const Eigen::Vector3d p_cl = R_cl_b * p_bf + T_targetcam_body.translation();
+    Eigen::Matrix<double, 2, 3> P;
+    const bool inside = ResidualsInCamera(p_cl, residuals, G, B != nullptr ? &P : nullptr);
+    if (B != nullptr) *B = inside ? Eigen::Matrix<double, 2, 3>(P * R_cl_b) : Eigen::Matrix<double, 2, 3>::Zero();
+    return inside;
+  }
+
+  // The same at the point p_cl given in the target camera, with P = d u' /
+  // d p_cl (the projection's Jacobian) in place of B. Outside, G and P are zero.
+  bool ResidualsInCamera(const Eigen::Vector3d& p_cl, double* residuals, Eigen::Matrix<double, N, 2>* G,
+                         Eigen::Matrix<double, 2, 3>* P) const {
     bool inside = p_cl.z() >= kMinDepth;
     double values[N], du[N], dv[N];
     if (inside) {
@@ -220,7 +230,7 @@ struct PhotometricObservation {
     if (!inside) {
       for (int m = 0; m < N; ++m) residuals[m] = OutsideResidual(m);
       if (G != nullptr) G->setZero();
-      if (B != nullptr) B->setZero();
+      if (P != nullptr) P->setZero();
       return false;
     }
     for (int m = 0; m < N; ++m) residuals[m] = weights[m] * (values[m] - (a * host_intensities[m] + b));
@@ -230,14 +240,18 @@ struct PhotometricObservation {
         (*G)(m, 1) = weights[m] * dv[m];
       }
     }
-    if (B != nullptr) *B = target_camera.ProjectJacobian(p_cl) * R_cl_b;  // ProjectionJacobian(p_bf), p_cl at hand
+    if (P != nullptr) *P = target_camera.ProjectJacobian(p_cl);
     return true;
   }
 
   // Prefetches the target pixels the pattern will read for the point p_bf
   // (ImageSampler::Prefetch; a warped pattern may reach a pixel further).
   void PrefetchTarget(const Eigen::Vector3d& p_bf) const {
-    const Eigen::Vector3d p_cl = T_targetcam_body.linear() * p_bf + T_targetcam_body.translation();
+    PrefetchInCamera(T_targetcam_body.linear() * p_bf + T_targetcam_body.translation());
+  }
+
+  // The same for the point p_cl given in the target camera.
+  void PrefetchInCamera(const Eigen::Vector3d& p_cl) const {
     if (p_cl.z() < kMinDepth) return;
     const Eigen::Vector2d uv = target_camera.Project(p_cl);
     target_image->Prefetch(uv.x(), uv.y(), warped ? 3 : 2);

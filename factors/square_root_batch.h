@@ -26,10 +26,14 @@
 // must not change between calls.
 //
 // Member requirements: kNumResiduals, kNumPoses (7-parameter pose blocks on
-// the PoseManifold), Linearization (a PhotometricLinearization),
-// Evaluate(const PoseEvaluation* x, double* residuals, Linearization* lin),
-// and Prefetch(const PoseEvaluation* x), which asks the cache for what
-// Evaluate at x will read.
+// the PoseManifold), Linearization (a PhotometricLinearization), Frame (what
+// a member needs of the poses x, e.g. them composed with its camera's
+// extrinsic) with MakeFrame(const PoseEvaluation* x) and SharesFrame(other)
+// (true if other's Frame is the same at every x), Evaluate(const Frame&,
+// double* residuals, Linearization* lin), and Prefetch(const Frame&), which
+// asks the cache for what Evaluate will read. The batch makes each Frame once
+// per run of consecutive members that share it: callers order the members
+// so that those sharing a Frame come together.
 #include <ceres/cost_function.h>
 #include <ceres/loss_function.h>
 #include <glog/logging.h>
@@ -58,6 +62,7 @@ class SquareRootBatch final : public ceres::CostFunction {
   SquareRootBatch(std::vector<Member> members, const ceres::LossFunction* loss)
       : members_(std::move(members)), loss_(loss) {
     CHECK(!members_.empty()) << "a batch needs at least one member";
+    run_begin_ = Runs(members_);
     set_num_residuals(kD + 1);
     for (int b = 0; b < kPoses; ++b) mutable_parameter_block_sizes()->push_back(7);
   }
@@ -116,21 +121,26 @@ class SquareRootBatch final : public ceres::CostFunction {
     // member asks for its pixels kPrefetchAhead members before it is
     // evaluated, so that their loads overlap the members in between.
     constexpr std::size_t kPrefetchAhead = 4;
-    for (std::size_t i = 0; i < members_.size(); ++i) {
-      if (i + kPrefetchAhead < members_.size()) members_[i + kPrefetchAhead].Prefetch(x);
-      const Member& m = members_[i];
-      m.Evaluate(x, r.data(), &lin);
-      // The corrected Jacobian is G~ D with G~ = sqrt(rho') (I - alpha r r^T / s) G:
-      // its contribution D^T (G~^T G~) D needs only the 2 x 2 G~^T G~.
-      Eigen::Matrix<double, kN, 2>& G = lin.G;
-      c += Correct(&r, &G);
-      const Eigen::Matrix2d W = G.transpose() * G;
-      const Eigen::Vector2d v = G.transpose() * r;
-      const Eigen::Matrix<double, 2, kD> WD = W * lin.D;
-      // D^T (W D), upper triangle only (H is symmetric).
-      for (int col = 0; col < kD; ++col)
-        for (int row = 0; row <= col; ++row) (*H)(row, col) += lin.D(0, row) * WD(0, col) + lin.D(1, row) * WD(1, col);
-      g->noalias() += lin.D.transpose() * v;
+    for (std::size_t run = 0; run + 1 < run_begin_.size(); ++run) {
+      const std::size_t end = run_begin_[run + 1];
+      const typename Member::Frame frame = members_[run_begin_[run]].MakeFrame(x);
+      for (std::size_t i = run_begin_[run]; i < end; ++i) {
+        if (i + kPrefetchAhead < end) members_[i + kPrefetchAhead].Prefetch(frame);
+        const Member& m = members_[i];
+        m.Evaluate(frame, r.data(), &lin);
+        // The corrected Jacobian is G~ D, G~ = sqrt(rho') (I - alpha r r^T / s) G:
+        // its contribution D^T (G~^T G~) D needs only the 2 x 2 G~^T G~.
+        Eigen::Matrix<double, kN, 2>& G = lin.G;
+        c += Correct(&r, &G);
+        const Eigen::Matrix2d W = G.transpose() * G;
+        const Eigen::Vector2d v = G.transpose() * r;
+        const Eigen::Matrix<double, 2, kD> WD = W * lin.D;
+        // D^T (W D), upper triangle only (H is symmetric).
+        for (int col = 0; col < kD; ++col)
+          for (int row = 0; row <= col; ++row)
+            (*H)(row, col) += lin.D(0, row) * WD(0, col) + lin.D(1, row) * WD(1, col);
+        g->noalias() += lin.D.transpose() * v;
+      }
     }
     for (int col = 0; col < kD; ++col)
       for (int row = col + 1; row < kD; ++row) (*H)(row, col) = (*H)(col, row);
@@ -141,6 +151,16 @@ class SquareRootBatch final : public ceres::CostFunction {
   template <std::size_t... B>
   static std::array<PoseEvaluation, kPoses> MakePoses(double const* const* parameters, std::index_sequence<B...>) {
     return {PoseEvaluation(parameters[B])...};
+  }
+
+  // The starts of the runs of consecutive members that share a Frame, and
+  // the end of the last.
+  static std::vector<std::size_t> Runs(const std::vector<Member>& members) {
+    std::vector<std::size_t> begin = {0};
+    for (std::size_t i = 1; i < members.size(); ++i)
+      if (!members[begin.back()].SharesFrame(members[i])) begin.push_back(i);
+    begin.push_back(members.size());
+    return begin;
   }
 
   // The robustified system at the given parameters, formed at most once per
@@ -192,6 +212,7 @@ class SquareRootBatch final : public ceres::CostFunction {
   }
 
   std::vector<Member> members_;
+  std::vector<std::size_t> run_begin_;  // Runs(members_)
   const ceres::LossFunction* loss_;
   mutable System system_;
 };

@@ -288,6 +288,19 @@ void FinishSelection(const BlockSelectionOptions& options, bool estimate, std::v
   }
 }
 
+// The blocks ordered by pair, each pair's in their given order (a counting sort).
+template <int N>
+std::vector<const PhotometricBlock<N>*> OrderedByPair(const std::vector<const PhotometricBlock<N>*>& blocks) {
+  int pairs = 0;
+  for (const PhotometricBlock<N>* b : blocks) pairs = std::max(pairs, b->pair + 1);
+  std::vector<int> next(pairs + 1, 0);
+  for (const PhotometricBlock<N>* b : blocks) ++next[b->pair + 1];
+  for (int p = 0; p < pairs; ++p) next[p + 1] += next[p];
+  std::vector<const PhotometricBlock<N>*> ordered(blocks.size());
+  for (const PhotometricBlock<N>* b : blocks) ordered[next[b->pair]++] = b;
+  return ordered;
+}
+
 // Adds the blocks to `problem` in `form` with `loss` (not owned; the batch
 // applies it inside). `poses[i]` is the parameter block of pose index i
 // (7 doubles, already in the problem). A null host pose means the host frame
@@ -307,23 +320,26 @@ void AddBlocks(const std::vector<PhotometricBlock<N>>& blocks, BlockForm form, c
     return {first_estimates.at(host), first_estimates.at(target)};
   };
   if (form == BlockForm::kSquareRootBatch) {
-    // A batch shares its pose blocks: one per (host, target) pose pair.
-    std::map<std::pair<int, int>, std::vector<const PhotometricObservation<N>*>> by_poses;
-    for (const PhotometricBlock<N>& b : blocks) by_poses[{b.host_pose, b.target_pose}].push_back(&b.obs);
-    for (const auto& [key, members] : by_poses) {
+    // A batch shares its pose blocks: one per (host, target) pose pair, its
+    // members ordered by camera pair, so that those of one target view come
+    // together (SquareRootBatch composes their Frame once).
+    std::map<std::pair<int, int>, std::vector<const PhotometricBlock<N>*>> by_poses;
+    for (const PhotometricBlock<N>& b : blocks) by_poses[{b.host_pose, b.target_pose}].push_back(&b);
+    for (auto& [key, unordered] : by_poses) {
+      const std::vector<const PhotometricBlock<N>*> members = OrderedByPair(unordered);
       double* host = poses.at(key.first);
       double* target = poses.at(key.second);
       if (host == nullptr) {
         std::vector<TrackingResidual<N>> residuals;
         residuals.reserve(members.size());
-        for (const PhotometricObservation<N>* obs : members) residuals.emplace_back(*obs);
+        for (const PhotometricBlock<N>* b : members) residuals.emplace_back(b->obs);
         owned->push_back(std::make_unique<SquareRootBatch<TrackingResidual<N>>>(std::move(residuals), loss));
         problem->AddResidualBlock(owned->back().get(), nullptr, target);
       } else {
         std::vector<BAResidual<N>> residuals;
         residuals.reserve(members.size());
-        for (const PhotometricObservation<N>* obs : members)
-          residuals.emplace_back(*obs, first_estimates_of(key.first, key.second));
+        for (const PhotometricBlock<N>* b : members)
+          residuals.emplace_back(b->obs, first_estimates_of(key.first, key.second));
         owned->push_back(std::make_unique<SquareRootBatch<BAResidual<N>>>(std::move(residuals), loss));
         problem->AddResidualBlock(owned->back().get(), nullptr, host, target);
       }
