@@ -1,5 +1,6 @@
 #include "problems/brightness.h"
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 
@@ -12,33 +13,28 @@ constexpr int kIterations = 3;
 constexpr int kMinSamples = 8;
 
 // One reweighted iteration: samples weighted by Huber (threshold
-// huber_scale) on their residual under `current`. The sums run in kLanes
-// interleaved partial sums, so that consecutive samples do not wait for each
-// other's additions and the lanes map onto vector registers; the weight is
-// min(1, huber_scale / |r|) without a branch.
+// huber_scale) on their residual under `current`. The sums run in two
+// interleaved lanes (samples 2i and 2i + 1), held as Eigen::Array2d so that
+// both lanes share each vector instruction and consecutive samples do not
+// wait for each other's additions; the weight is min(1, huber_scale / |r|)
+// without a branch.
 class BrightnessFit {
  public:
   BrightnessFit(const Brightness& current, double huber_scale) : current_(current), huber_scale_(huber_scale) {}
 
   void Add(const IntensityPair* samples, int count) {
     int i = 0;
-    for (; i + kLanes <= count; i += kLanes) {
-      for (int k = 0; k < kLanes; ++k) AddToLane(k, samples[i + k]);
+    for (; i + 2 <= count; i += 2) {
+      AddToLanes(Eigen::Array2d(samples[i].host, samples[i + 1].host),
+                 Eigen::Array2d(samples[i].target, samples[i + 1].target));
     }
-    for (int k = 0; i < count; ++i, ++k) AddToLane(k, samples[i]);
+    if (i < count) AddToFirstLane(samples[i]);
   }
 
   // The weighted least-squares estimate; a is kept where the host values are
   // too flat to tell it, and stays within [min_a, max_a].
   Brightness Next(double min_a, double max_a) const {
-    double sw = 0.0, sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0;
-    for (int k = 0; k < kLanes; ++k) {
-      sw += sw_[k];
-      sx += sx_[k];
-      sy += sy_[k];
-      sxx += sxx_[k];
-      sxy += sxy_[k];
-    }
+    const double sw = sw_.sum(), sx = sx_.sum(), sy = sy_.sum(), sxx = sxx_.sum(), sxy = sxy_.sum();
     const double mean_x = sx / sw, mean_y = sy / sw;
     const double var_x = sxx / sw - mean_x * mean_x;
     const double cov_xy = sxy / sw - mean_x * mean_y;
@@ -51,21 +47,32 @@ class BrightnessFit {
   }
 
  private:
-  static constexpr int kLanes = 2;
+  void AddToLanes(const Eigen::Array2d& host, const Eigen::Array2d& target) {
+    const Eigen::Array2d abs_r = (target - (current_.a * host + current_.b)).abs();
+    const Eigen::Array2d w = huber_scale_ / abs_r.max(huber_scale_);  // exactly 1 within the threshold
+    const Eigen::Array2d wh = w * host;
+    sw_ += w;
+    sx_ += wh;
+    sy_ += w * target;
+    sxx_ += wh * host;
+    sxy_ += wh * target;
+  }
 
-  void AddToLane(int k, const IntensityPair& s) {
+  // The same for one sample, in the first lane.
+  void AddToFirstLane(const IntensityPair& s) {
     const double abs_r = std::abs(s.target - (current_.a * s.host + current_.b));
-    const double w = huber_scale_ / std::max(abs_r, huber_scale_);  // exactly 1 within the threshold
-    sw_[k] += w;
-    sx_[k] += w * s.host;
-    sy_[k] += w * s.target;
-    sxx_[k] += w * s.host * s.host;
-    sxy_[k] += w * s.host * s.target;
+    const double w = huber_scale_ / std::max(abs_r, huber_scale_);
+    const double wh = w * s.host;
+    sw_[0] += w;
+    sx_[0] += wh;
+    sy_[0] += w * s.target;
+    sxx_[0] += wh * s.host;
+    sxy_[0] += wh * s.target;
   }
 
   Brightness current_;
   double huber_scale_;
-  double sw_[kLanes] = {}, sx_[kLanes] = {}, sy_[kLanes] = {}, sxx_[kLanes] = {}, sxy_[kLanes] = {};
+  Eigen::Array2d sw_ = Eigen::Array2d::Zero(), sx_ = sw_, sy_ = sw_, sxx_ = sw_, sxy_ = sw_;
 };
 
 }  // namespace
