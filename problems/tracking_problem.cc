@@ -309,4 +309,13 @@ std::vector<Eigen::Isometry3d> TrackingGuesses(const Eigen::Isometry3d& predicti
   return guesses;
 }
 
+std::vector<Eigen::Isometry3d> TrackingGuesses(const Eigen::Isometry3d& last, const Eigen::Isometry3d& step,
+                                               double angle_rad) {
+  std::vector<Eigen::Isometry3d> guesses = TrackingGuesses(step * last, angle_rad);
+  guesses.push_back(SE3Exp(0.5 * SE3Log(step)) * last);
+  guesses.push_back(step * step * last);
+  guesses.push_back(last);
+  return guesses;
+}
+
 }  // namespace pdlvo

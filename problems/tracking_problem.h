@@ -201,6 +201,12 @@ class Tracker {
 // Initial guesses in DSO's spirit: the given motion prediction, zero motion,
 // and the prediction with small rotations about each axis (+- angle_rad).
 std::vector<Eigen::Isometry3d> TrackingGuesses(const Eigen::Isometry3d& prediction, double angle_rad = 0.035);
+// The same around the constant-velocity prediction step * last (last: the
+// previous frame's T_cur_kf, step: its motion since the frame before), then,
+// as DSO tries them, half the step, twice the step and no step, for motion
+// that slows down, speeds up or stops (a turn that ends within a frame).
+std::vector<Eigen::Isometry3d> TrackingGuesses(const Eigen::Isometry3d& last, const Eigen::Isometry3d& step,
+                                               double angle_rad = 0.035);
 
 // Why a track with these figures (its finest level last in result.levels)
 // failed the options' verdict, or "" when it passed.

@@ -232,7 +232,7 @@ FrameResult Odometry::ProcessFrame(const Frame& frame) {
   const auto start = std::chrono::steady_clock::now();
   const double good_rmse = last_rmse_ > 0.0 ? options_.good_rmse_factor * last_rmse_ : options_.good_rmse;
   result.tracking =
-      tracker_.TrackWithGuesses(pyramids, TrackingGuesses(prediction), good_rmse, CaptureTwist(twist_));
+      tracker_.TrackWithGuesses(pyramids, TrackingGuesses(T_cur_kf_last_, velocity_), good_rmse, CaptureTwist(twist_));
   result.track_ms = Millis(start);
   result.tracked = result.tracking.success;
   if (result.tracked) {

@@ -334,6 +334,66 @@ TEST(TrackingProblem, CrossViewPairsHelpInFastTurns) {
   }
 }
 
+TEST(TrackingGuesses, HalfTwiceAndNoStepFollowTheRotatedPredictions) {
+  const Eigen::Isometry3d last = MakeIsometry(SO3ExpQuaternion(Eigen::Vector3d(0.02, -0.01, 0.3)),
+                                              Eigen::Vector3d(0.4, -0.1, 0.05));
+  const Eigen::Isometry3d step = MakeIsometry(SO3ExpQuaternion(Eigen::Vector3d(0.01, 0.0, 0.28)),
+                                              Eigen::Vector3d(0.2, 0.03, -0.01));
+  const std::vector<Eigen::Isometry3d> around = TrackingGuesses(step * last);
+  const std::vector<Eigen::Isometry3d> guesses = TrackingGuesses(last, step);
+  ASSERT_EQ(guesses.size(), around.size() + 3);
+  for (std::size_t g = 0; g < around.size(); ++g) EXPECT_TRUE(guesses[g].isApprox(around[g], 1e-12)) << g;
+  const Eigen::Isometry3d half = guesses[around.size()] * last.inverse();
+  EXPECT_TRUE((half * half).isApprox(step, 1e-9));
+  EXPECT_LT(SE3Log(half).norm(), SE3Log(step).norm());  // the half step, not another root
+  EXPECT_TRUE(guesses[around.size() + 1].isApprox(step * step * last, 1e-12));
+  EXPECT_TRUE(guesses[around.size() + 2].isApprox(last, 1e-12));
+}
+
+// A turn in place of 12 degrees per frame at full size, tracked as if the
+// step before had turned three times as far (a turn that slows down within a
+// frame, as in fast_turns): the constant-velocity prediction and the
+// rotations around it miss the basin; half the step finds it.
+TEST(TrackingProblem, GuessesFollowATurnThatSlowsDown) {
+  synthetic::Scenario scenario = synthetic::ReadScenarioYaml(kScenarios + "/fast_turns.yaml");
+  ASSERT_EQ(scenario.motion.segments[1].kind, synthetic::MotionSegment::Kind::kTurnInPlace);
+  scenario.motion.segments[0].length_m = 0.3;  // the 60 degrees/s turn starts at once
+  testing::TempDir dir;
+  synthetic::SynthesisOptions options;
+  options.frames = 6;
+  options.scale = 1.0;  // at half size the coarse levels' basin holds even the prediction
+  synthetic::SynthesizeSequence(scenario, dir.File("seq"), options);
+  const SequenceReader reader(dir.File("seq"));
+  const auto& gt = *reader.ground_truth();
+  const int k = 4;
+  const Frame keyframe = reader.ReadFrame(k), current = reader.ReadFrame(k + 1);
+  const Eigen::Isometry3d truth = gt[k + 1].T_w_b.inverse() * gt[k].T_w_b;
+  ASSERT_GT(ErrorOf(Eigen::Isometry3d::Identity(), truth).rot_deg, 10.0);
+  Tracker tracker(reader.rig(), TrackingOptions());
+  tracker.SetKeyframe(BuildPyramids(keyframe.images, PyramidOptions()),
+                      SelectPoints(keyframe.images, reader.rig(), ProjectScan(keyframe.scan, reader.rig(), {}), {}));
+  const std::vector<ImagePyramid> pyramids = BuildPyramids(current.images, PyramidOptions());
+  // The previous frame at the keyframe, its step three times the true one and
+  // 1 degree more: the prediction is 25 degrees off, half the step 7.
+  const Eigen::Isometry3d last = Eigen::Isometry3d::Identity();
+  const Eigen::Isometry3d step = SE3Exp(3.0 * SE3Log(truth)) *
+                                 MakeIsometry(SO3ExpQuaternion(Eigen::Vector3d(0.0, 0.0, 0.0175)),
+                                              Eigen::Vector3d::Zero());
+  const TrackingResult around = tracker.TrackWithGuesses(pyramids, TrackingGuesses(step * last), 12.0);
+  const Errors ea = ErrorOf(around.T_cur_kf, truth);
+  std::printf("around the prediction: %s, %.3f m %.2f deg\n", around.success ? "ok" : around.failure.c_str(),
+              ea.trans_m, ea.rot_deg);
+  EXPECT_FALSE(around.success && ea.rot_deg < 0.5);
+  const TrackingResult r = tracker.TrackWithGuesses(pyramids, TrackingGuesses(last, step), 12.0);
+  const Errors e = ErrorOf(r.T_cur_kf, truth);
+  std::printf("with the half step: %s from guess %d, %.4f m %.3f deg\n", r.success ? "ok" : r.failure.c_str(),
+              r.guess, e.trans_m, e.rot_deg);
+  EXPECT_TRUE(r.success) << r.failure;
+  EXPECT_EQ(r.guess, static_cast<int>(TrackingGuesses(step * last).size()));  // the half step
+  EXPECT_LT(e.trans_m, 0.02);
+  EXPECT_LT(e.rot_deg, 0.3);
+}
+
 TEST(TrackingProblem, PanoramaSurvivesABlindedFrontCamera) {
   synthetic::Scenario scenario = synthetic::ReadScenarioYaml(kScenarios + "/front_overexposed.yaml");
   const int front = scenario.effects[0].camera;
