@@ -62,7 +62,7 @@ void Run(benchmark::State& state, bool analytic, bool cross_view, const std::str
     r = tracker.Track(s.current, Eigen::Isometry3d::Identity());
     benchmark::DoNotOptimize(r);
   }
-  // Fresh pages cost a fault each, which on a virtual machine costs microseconds.
+  // Page faults per track: fresh memory written on the hot path shows here.
   state.counters["page_faults"] = static_cast<double>(minor_faults() - faults_before) / state.iterations();
   state.counters["iterations"] = r.iterations;
   state.counters["blocks"] = r.residuals;
