@@ -36,7 +36,7 @@ std::vector<std::vector<std::optional<HostSample<N>>>> SampleKeyframe(
     for (std::size_t k = 0; k < views.size(); ++k) {
       HostSample<N> sample;
       const int level = static_cast<int>(k);
-      if (SampleHost(views[k][dp.camera], dp.camera, dp.pixel, dp.depth, level,
+      if (SampleHost(views[k][dp.camera], dp.camera, dp.pixel, DepthAtLevel(dp, level), level,
                      level < weighted_below ? gradient_weight : 0.0, &sample))
         per_level[k] = sample;
     }

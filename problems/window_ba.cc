@@ -101,7 +101,8 @@ std::vector<PhotometricBlock<kN>> WindowBA::Select(const std::vector<std::vector
       const int j = dp.camera;
       if (!views[s][j].available) continue;
       HostSample<kN> host;
-      if (!SampleHost(views[s][j], j, dp.pixel, dp.depth, level, options_.gradient_weight, &host)) continue;
+      if (!SampleHost(views[s][j], j, dp.pixel, DepthAtLevel(dp, level), level, options_.gradient_weight, &host))
+        continue;
       for (int l = 0; l < n; ++l) {
         if (l == s || !views[l][j].available) continue;
         if (touching >= 0 && s != touching && l != touching) continue;

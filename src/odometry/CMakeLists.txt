@@ -1,6 +1,7 @@
 add_library(pdlvo_odometry
   frontend/lidar_projection.cc
   frontend/point_selector.cc
+  frontend/footprint_depth.cc
   frontend/depth_evaluation.cc
   keyframe_decision.cc
   mapper.cc

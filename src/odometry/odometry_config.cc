@@ -110,6 +110,9 @@ void ReadSelection(StrictYamlMap& map, SelectionOptions* o) {
   // The selection reads a 5x5 neighbourhood, the 8-pixel pattern reaches 2 pixels out.
   o->border_px = map.GetIntInRange("border_px", o->border_px, 2, kIntMax);
   o->saturation = map.GetPositiveDouble("saturation", o->saturation);
+  o->footprint_from_level =
+      map.GetIntInRange("footprint_from_level", o->footprint_from_level, 0, kMaxCoarseDepthLevels);
+  o->footprint_radius = map.GetPositiveDouble("footprint_radius", o->footprint_radius);
 }
 
 void ReadPyramid(StrictYamlMap& map, PyramidOptions* o) {
@@ -215,6 +218,8 @@ void WriteSelection(const SelectionOptions& o, YAML::Emitter& out) {
   Put(out, "max_relative_spread", o.max_relative_spread);
   Put(out, "border_px", o.border_px);
   Put(out, "saturation", o.saturation);
+  Put(out, "footprint_from_level", o.footprint_from_level);
+  Put(out, "footprint_radius", o.footprint_radius);
   out << YAML::EndMap;
 }
 

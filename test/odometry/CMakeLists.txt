@@ -9,4 +9,5 @@ pdlvo_add_gtest(test_odometry_faults SOURCES test_odometry_faults.cc LIBS pdlvo_
 pdlvo_add_gtest(test_keyframe_decision SOURCES test_keyframe_decision.cc LIBS pdlvo_odometry)
 pdlvo_add_gtest(test_car_speed SOURCES test_car_speed.cc LIBS pdlvo_odometry pdlvo_synthetic)
 pdlvo_add_gtest(test_run_session SOURCES test_run_session.cc LIBS pdlvo_odometry pdlvo_synthetic)
+pdlvo_add_gtest(test_footprint_depth SOURCES test_footprint_depth.cc LIBS pdlvo_odometry)
 pdlvo_add_gtest(test_depth_evaluation SOURCES test_depth_evaluation.cc LIBS pdlvo_odometry)

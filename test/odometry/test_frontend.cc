@@ -147,6 +147,31 @@ TEST(Frontend, DeskewToAnotherTimeIsDeskewThenTheMotionThere) {
   EXPECT_EQ(DeskewScan(timeless, twist).points[7].x, scan.points[7].x);
 }
 
+// The selection gives footprint depths from the level asked for, none by
+// default; the same points either way.
+TEST(Frontend, SelectionGivesFootprintDepthsWhenAsked) {
+  const Rendered r = Render(synthetic::ReadScenarioYaml(kScenarios + "/campus_day.yaml"), 1, 0.5);
+  const Frame f = r.reader->ReadFrame(0);
+  const auto projections = ProjectScan(f.scan, r.reader->rig(), {});
+  SelectionOptions options;
+  const std::vector<DepthPoint> plain = SelectPoints(f.images, r.reader->rig(), projections, options);
+  options.footprint_from_level = 2;
+  const std::vector<DepthPoint> footprint = SelectPoints(f.images, r.reader->rig(), projections, options);
+  ASSERT_EQ(plain.size(), footprint.size());
+  ASSERT_GT(plain.size(), 100u);
+  int moved = 0;
+  for (std::size_t i = 0; i < plain.size(); ++i) {
+    EXPECT_EQ(plain[i].pixel, footprint[i].pixel);
+    for (int k = 1; k <= kMaxCoarseDepthLevels; ++k) EXPECT_EQ(DepthAtLevel(plain[i], k), plain[i].depth);
+    EXPECT_EQ(DepthAtLevel(footprint[i], 1), footprint[i].depth);
+    EXPECT_GT(footprint[i].coarse_depths[1], 0.0);
+    moved += std::abs(DepthAtLevel(footprint[i], 4) / footprint[i].depth - 1.0) > 0.05;
+  }
+  // Most footprints at level 4 (56 px around the point) hold other depths.
+  std::printf("%d of %zu points take a level-4 depth more than 5%% from their own\n", moved, plain.size());
+  EXPECT_GT(moved, static_cast<int>(plain.size()) / 4);
+}
+
 TEST(Frontend, BudgetIsSharedFairlyAndABlindedCameraGetsNone) {
   synthetic::Scenario scenario = synthetic::ReadScenarioYaml(kScenarios + "/front_overexposed.yaml");
   scenario.effects[0].first_frame = 1;

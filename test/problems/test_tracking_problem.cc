@@ -79,6 +79,33 @@ TEST(TrackingProblem, CampusFromIdentityIsAccurate) {
   EXPECT_LT(Median(rot), 0.05);
 }
 
+// A point's coarse depths (DepthPoint::coarse_depths, footprint_depth.h)
+// are what the coarse levels project with: one and a half times the depth at
+// every coarse level predicts two thirds of the parallax there, and from the
+// ground truth the coarse levels walk away into a minimum the finest level
+// (which keeps the point's own depth) does not leave. Measured: the points'
+// depths end 3.9 mm off, the wrong coarse depths 0.44 m, failing the verdict
+// (explained variance 0.24).
+TEST(TrackingProblem, CoarseLevelsProjectWithThePointsCoarseDepths) {
+  const Sequence& seq = Campus();
+  Tracker tracker(seq.reader->rig(), TrackingOptions());
+  const int k = 4, frame = 7;
+  const Eigen::Isometry3d truth = seq.GroundTruth(k, frame);
+  tracker.SetKeyframe(seq.pyramids[k], seq.points[k]);
+  const TrackingResult own = tracker.Track(seq.pyramids[frame], truth);
+  std::vector<DepthPoint> far = seq.points[k];
+  for (DepthPoint& p : far) p.coarse_depths.fill(1.5 * p.depth);
+  tracker.SetKeyframe(seq.pyramids[k], far);
+  const TrackingResult coarse_far = tracker.Track(seq.pyramids[frame], truth);
+  const double own_error = ErrorOf(own.T_cur_kf, truth).trans_m;
+  const double far_error = ErrorOf(coarse_far.T_cur_kf, truth).trans_m;
+  std::printf("from the ground truth: %.4f m off with the points' depths; %.4f m off with 1.5x coarse depths (%s)\n",
+              own_error, far_error, coarse_far.success ? "tracked" : coarse_far.failure.c_str());
+  ASSERT_TRUE(own.success) << own.failure;
+  EXPECT_LT(own_error, 0.005);
+  EXPECT_TRUE(!coarse_far.success || far_error > 5 * own_error);
+}
+
 // With the gradient weight (off by default), tracking from the ground truth
 // stays accurate, and it reports its figures in intensity units: at nearly
 // the same pose, the weighted and the unweighted track give the same verdict

@@ -7,6 +7,7 @@
 
 #include "common/median.h"
 #include "image/image_sampler.h"
+#include "odometry/frontend/footprint_depth.h"
 #include "odometry/frontend/pixel_buckets.h"
 
 namespace pdlvo {
@@ -248,6 +249,9 @@ std::vector<DepthPoint> SelectPoints(const std::vector<ImageF>& images, const Ri
       if (stats != nullptr) ++stats->selected[c];
     }
   }
+  std::vector<cv::Size> sizes;
+  for (const RigCamera& camera : rig.cameras) sizes.emplace_back(camera.intrinsics.width, camera.intrinsics.height);
+  SetFootprintDepths(projections, sizes, options.footprint_from_level, options.footprint_radius, &points);
   return points;
 }
 

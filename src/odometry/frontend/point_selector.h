@@ -35,6 +35,14 @@ struct SelectionOptions {
   double max_relative_spread = 0.05;
   int border_px = 4;                  // keep the pattern inside the image
   double saturation = 250.0;          // pattern pixels at or above this are unusable
+  // From pyramid level footprint_from_level up, a point's depth is the mean
+  // over the LiDAR projections its pattern's footprint covers, within
+  // footprint_radius x 2^k pixels at level k (footprint_depth.h); 0: every
+  // level takes the point's own depth. Off by default: it mends the coarse
+  // levels' length bias on campus_evening and PandaSet but loses car_speed
+  // (docs/measurements.md).
+  int footprint_from_level = 0;
+  double footprint_radius = 3.5;
 };
 
 struct SelectionStats {
