@@ -14,6 +14,7 @@
 #include "lidar/lidar_deskew.h"
 #include "odometry/frontend/lidar_projection.h"
 #include "odometry/frontend/point_selector.h"
+#include "odometry/odometry_config.h"
 #include "problems/tracking_problem.h"
 #include "tool_common.h"
 
@@ -37,6 +38,10 @@ DEFINE_string(twist, "init",
               "time between the two frames), gt (the ground truth over the step before each frame) or none.");
 DEFINE_bool(guesses, false, "Also try DSO-style alternative initial guesses if the first fails.");
 DEFINE_string(json, "", "Write the result as JSON to this file.");
+DEFINE_string(config, "",
+              "Odometry config (YAML, as pdlvo_run --config; {} for the odometry's defaults): tracking takes its "
+              "tracking, selection, projection and pyramid sections; --cross_view, --cameras, --loss, --loss_scale "
+              "and --points override them when given.");
 
 namespace {
 
@@ -65,7 +70,8 @@ int main(int argc, char** argv) {
       "pdlvo_track --sequence=DIR [--format=auto|pdlvo|kitti|nclt] --keyframe=I --frame=J\n"
       "            [--init=identity|gt|constant_velocity]\n"
       "            [--perturb_rot_deg=X --perturb_trans_m=Y --seed=S] [--cross_view=true|false]\n"
-      "            [--cameras=all|0,2,...] [--loss=huber --loss_scale=9] [--twist=init|gt|none] [--json=FILE]\n"
+      "            [--cameras=all|0,2,...] [--loss=huber --loss_scale=9] [--twist=init|gt|none] [--config=FILE]\n"
+      "            [--json=FILE]\n"
       "Selects the keyframe's points with LiDAR depth, tracks frame J against keyframe I with photometric\n"
       "residuals between all camera pairs, prints T_cur_kf and, with ground truth, its error.",
       {__FILE__, pdlvo::tools::DatasetFlagsSource()});
@@ -77,17 +83,26 @@ int main(int argc, char** argv) {
     pdlvo::tools::ReportDataset(*dataset, "pdlvo_track");
     const pdlvo::Dataset& reader = *dataset;
     const pdlvo::Rig& rig = reader.rig();
-    pdlvo::TrackingOptions options;
-    options.cross_view = FLAGS_cross_view;
-    options.loss = FLAGS_loss;
-    options.loss_scale = FLAGS_loss_scale;
-    if (FLAGS_cameras != "all") {
-      options.cameras = pdlvo::tools::ParseIntList(FLAGS_cameras, "cameras");
-      for (int c : options.cameras)
-        if (c < 0 || c >= rig.num_cameras())
-          throw pdlvo::InputError("--cameras: " + std::to_string(c) + " is not a camera of the rig (0.." +
-                                  std::to_string(rig.num_cameras() - 1) + ")");
+    const bool with_config = !FLAGS_config.empty();
+    const pdlvo::OdometryOptions config =
+        with_config ? pdlvo::ReadOdometryConfig(FLAGS_config) : pdlvo::OdometryOptions();
+    // Without a config every flag applies; with one, those given.
+    const auto applies = [with_config](const char* flag) {
+      return !with_config || !gflags::GetCommandLineFlagInfoOrDie(flag).is_default;
+    };
+    pdlvo::TrackingOptions options = with_config ? config.tracking : pdlvo::TrackingOptions();
+    if (applies("cross_view")) options.cross_view = FLAGS_cross_view;
+    if (applies("loss")) options.loss = FLAGS_loss;
+    if (applies("loss_scale")) options.loss_scale = FLAGS_loss_scale;
+    if (applies("cameras")) {
+      options.cameras.clear();
+      if (FLAGS_cameras != "all") options.cameras = pdlvo::tools::ParseIntList(FLAGS_cameras, "cameras");
     }
+    for (int c : options.cameras)
+      if (c < 0 || c >= rig.num_cameras())
+        throw pdlvo::InputError(std::string(applies("cameras") ? "--cameras" : FLAGS_config + ": tracking.cameras") +
+                                ": " + std::to_string(c) + " is not a camera of the rig (0.." +
+                                std::to_string(rig.num_cameras() - 1) + ")");
     pdlvo::MakeLoss(options.loss, options.loss_scale);  // a bad name fails here, with the valid ones
     Eigen::Isometry3d init = Eigen::Isometry3d::Identity();
     if (FLAGS_init == "gt") {
@@ -126,15 +141,17 @@ int main(int argc, char** argv) {
     const Eigen::Isometry3d T_estimated_frame_current = pdlvo::EstimatedToFrameTime(estimation_time, twist_frame);
     const pdlvo::LidarScan scan =
         pdlvo::DeskewScan(keyframe.scan, pdlvo::LidarTwist(rig, twist_keyframe), estimation_time);
-    pdlvo::SelectionOptions selection;
-    selection.target_total = FLAGS_points;
+    pdlvo::SelectionOptions selection = with_config ? config.selection : pdlvo::SelectionOptions();
+    if (applies("points")) selection.target_total = FLAGS_points;
+    const pdlvo::ProjectionOptions projection = with_config ? config.projection : pdlvo::ProjectionOptions();
+    const pdlvo::PyramidOptions pyramid = with_config ? config.pyramid : pdlvo::PyramidOptions();
     const auto points = pdlvo::SelectPoints(
         keyframe.images, rig_estimated,
-        pdlvo::ProjectScan(scan, rig_estimated, pdlvo::CaptureExtrinsics(rig_estimated, twist_keyframe), {}),
+        pdlvo::ProjectScan(scan, rig_estimated, pdlvo::CaptureExtrinsics(rig_estimated, twist_keyframe), projection),
         selection);
     pdlvo::Tracker tracker(rig_estimated, options);
-    tracker.SetKeyframe(pdlvo::BuildPyramids(keyframe.images, {}), points, twist_keyframe);
-    const auto current = pdlvo::BuildPyramids(frame.images, {});
+    tracker.SetKeyframe(pdlvo::BuildPyramids(keyframe.images, pyramid), points, twist_keyframe);
+    const auto current = pdlvo::BuildPyramids(frame.images, pyramid);
     const Eigen::Isometry3d init_estimated = T_estimated_frame_current * init * T_estimated_frame_keyframe.inverse();
     pdlvo::TrackingResult r =
         FLAGS_guesses
