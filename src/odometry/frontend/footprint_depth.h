@@ -10,8 +10,9 @@
 // centre: tracked from the ground truth at level 4 alone, the points nearer
 // than 6 m came out 18% short and those beyond 25 m 31% long
 // (docs/measurements.md). A point therefore takes, at level k, 1 / the mean
-// inverse depth of its camera's LiDAR projections within that square, taken
-// per pixel of the level first so that it weighs area, not returns.
+// inverse depth of its camera's LiDAR projections within that square, each
+// return counted once. That mends the coarse levels' length but not always
+// their basin (car_speed), so the selection leaves it off by default.
 #include <opencv2/core.hpp>
 #include <vector>
 
