@@ -27,8 +27,8 @@ DEFINE_int32(marginalize, 0, "Marginalise this many keyframes (the oldest each t
 DEFINE_int32(points, 1000,
              "Points per keyframe (whole rig). With --config the default is the config's ba_points_per_keyframe.");
 DEFINE_string(config, "",
-              "Odometry config (YAML, as pdlvo_run --config; an empty file gives the odometry's defaults): the BA "
-              "takes its ba, pyramid and selection sections and its points per keyframe as the odometry does. "
+              "Odometry config (YAML, as pdlvo_run --config; {} gives the odometry's defaults): the BA takes its ba, "
+              "pyramid, selection and projection sections and its points per keyframe as the odometry does. "
               "Without it, the window BA's own defaults (three pyramid levels) and --points.");
 DEFINE_string(json, "", "Write the result as JSON to this file.");
 
@@ -118,16 +118,17 @@ int main(int argc, char** argv) {
     pdlvo::WindowBA ba(reader.rig(), with_config ? options.ba : pdlvo::WindowBAOptions());
     std::mt19937 rng(FLAGS_seed);
     std::normal_distribution<double> n(0.0, 1.0);
+    Eigen::Vector3d first_position = Eigen::Vector3d::Zero();  // the first keyframe's: --stretch keeps it
     for (std::size_t i = 0; i < frames.size(); ++i) {
       const int f = frames[i];
       if (f < 0 || f >= reader.num_frames() || f >= static_cast<int>(gt.size()))
         throw pdlvo::InputError("--keyframes: frame " + std::to_string(f) + " is not in the sequence");
+      if (i == 0) first_position = gt[f].T_w_b.translation();
       const pdlvo::Frame frame = reader.ReadFrame(f);
       pdlvo::WindowKeyframe k;
       k.id = f;
       Eigen::Isometry3d T = gt[f].T_w_b;
-      const Eigen::Vector3d first = gt[frames.front()].T_w_b.translation();
-      T.translation() = first + FLAGS_stretch * (T.translation() - first);
+      T.translation() = first_position + FLAGS_stretch * (T.translation() - first_position);
       if (i > 0) {
         const Eigen::Vector3d axis = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
         const Eigen::Vector3d dir = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
