@@ -11,10 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "synthetic/scenario.h"
-#include "synthetic/synthesizer.h"
-#include "testing/flat_json.h"
 #include "testing/read_text.h"
+#include "testing/rendered_sequence.h"
 #include "testing/temp_dir.h"
 
 namespace pdlvo {
@@ -23,19 +21,9 @@ namespace {
 using testing::ReadText;
 using testing::TempDir;
 
-struct CampusDay {
-  CampusDay() {
-    const synthetic::Scenario scenario = synthetic::ReadScenarioYaml(PDLVO_DATA_DIR "/scenarios/campus_day.yaml");
-    synthetic::SynthesisOptions options;
-    options.frames = 7;
-    options.scale = 0.5;
-    synthetic::SynthesizeSequence(scenario, dir.File("seq"), options);
-  }
-  TempDir dir;
-};
-
-const CampusDay& Render() {
-  static const CampusDay rendered;
+// campus_day, 7 frames at half size.
+const testing::RenderedSequence& Render() {
+  static const testing::RenderedSequence rendered("campus_day", 7, 0.5);
   return rendered;
 }
 
@@ -46,7 +34,7 @@ struct RunResult {
 
 RunResult RunBA(const std::string& args) {
   const TempDir& dir = Render().dir;
-  const std::string command = "'" PDLVO_BIN_DIR "/pdlvo_ba' --sequence=" + dir.File("seq") + " --keyframes=0,2,4,6 " +
+  const std::string command = "'" PDLVO_BIN_DIR "/pdlvo_ba' --sequence=" + Render().path() + " --keyframes=0,2,4,6 " +
                               args + " --json=" + dir.File("out.json") + " >'" + dir.File("stdout") + "' 2>'" +
                               dir.File("stderr") + "'";
   std::remove(dir.File("out.json").c_str());
