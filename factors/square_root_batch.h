@@ -111,8 +111,8 @@ class SquareRootBatch final : public ceres::CostFunction {
   // diagnostics): returns c = sum rho(s_i) and fills H and g.
   double NormalEquations(const PoseEvaluation* x, Eigen::Matrix<double, kD, kD>* H,
                          Eigen::Matrix<double, kD, 1>* g) const {
-    H->setZero();
-    g->setZero();
+    std::array<double, kD * (kD + 1) / 2> upper{};  // H's upper triangle, column by column
+    std::array<double, kD> gradient{};
     double c = 0.0;
     Eigen::Matrix<double, kN, 1> r;
     typename Member::Linearization lin;
@@ -128,22 +128,25 @@ class SquareRootBatch final : public ceres::CostFunction {
         if (i + kPrefetchAhead < end) members_[i + kPrefetchAhead].Prefetch(frame);
         const Member& m = members_[i];
         m.Evaluate(frame, r.data(), &lin);
-        // The corrected Jacobian is G~ D, G~ = sqrt(rho') (I - alpha r r^T / s) G:
-        // its contribution D^T (G~^T G~) D needs only the 2 x 2 G~^T G~.
-        Eigen::Matrix<double, kN, 2>& G = lin.G;
-        c += Correct(&r, &G);
-        const Eigen::Matrix2d W = G.transpose() * G;
-        const Eigen::Vector2d v = G.transpose() * r;
+        // The member's contribution D^T (G~^T G~) D and D^T G~^T r~ needs
+        // only the 2 x 2 W = G~^T G~ and the 2-vector v = G~^T r~ (Robustify).
+        Eigen::Matrix2d W;
+        Eigen::Vector2d v;
+        c += Robustify(r, lin.G, &W, &v);
         const Eigen::Matrix<double, 2, kD> WD = W * lin.D;
-        // D^T (W D), upper triangle only (H is symmetric).
+        // D^T (W D), upper triangle only (H is symmetric), summed in a local
+        // array that the compiler can keep apart from the members' data.
+        int k = 0;
         for (int col = 0; col < kD; ++col)
-          for (int row = 0; row <= col; ++row)
-            (*H)(row, col) += lin.D(0, row) * WD(0, col) + lin.D(1, row) * WD(1, col);
-        g->noalias() += lin.D.transpose() * v;
+          for (int row = 0; row <= col; ++row, ++k)
+            upper[k] += lin.D(0, row) * WD(0, col) + lin.D(1, row) * WD(1, col);
+        for (int col = 0; col < kD; ++col) gradient[col] += lin.D(0, col) * v[0] + lin.D(1, col) * v[1];
       }
     }
+    int k = 0;
     for (int col = 0; col < kD; ++col)
-      for (int row = col + 1; row < kD; ++row) (*H)(row, col) = (*H)(col, row);
+      for (int row = 0; row <= col; ++row, ++k) (*H)(row, col) = (*H)(col, row) = upper[k];
+    for (int col = 0; col < kD; ++col) (*g)[col] = gradient[col];
     return c;
   }
 
@@ -190,24 +193,27 @@ class SquareRootBatch final : public ceres::CostFunction {
     return system_;
   }
 
-  // Ceres' Corrector on one member (its residuals and image gradients, the
-  // factor of the Jacobian the correction acts on); returns rho(s).
-  double Correct(Eigen::Matrix<double, kN, 1>* r, Eigen::Matrix<double, kN, 2>* G) const {
-    const double s = r->squaredNorm();
+  // Ceres' Corrector on one member (its residuals r and image gradients G,
+  // the factor of the Jacobian the correction acts on), in the form the
+  // accumulation needs: with k = alpha / s,
+  //   G~^T G~ = rho' G^T (I - k r r^T)^2 G = rho' (G^T G - (2k - k^2 s) G^T r r^T G),
+  //   G~^T r~ = rho' / (1 - alpha) (1 - k s) G^T r = rho' G^T r,
+  // so no square root is taken unless the loss has curvature (rho'' > 0).
+  // Fills W = G~^T G~ and v = G~^T r~; returns rho(s).
+  double Robustify(const Eigen::Matrix<double, kN, 1>& r, const Eigen::Matrix<double, kN, 2>& G, Eigen::Matrix2d* W,
+                   Eigen::Vector2d* v) const {
+    *W = G.transpose() * G;
+    *v = G.transpose() * r;
+    const double s = r.squaredNorm();
     if (loss_ == nullptr) return s;
     double rho[3];
     loss_->Evaluate(s, rho);
-    const double sqrt_rho1 = std::sqrt(rho[1]);
-    if (s == 0.0 || rho[2] <= 0.0) {
-      *r *= sqrt_rho1;
-      *G *= sqrt_rho1;
-      return rho[0];
+    if (s > 0.0 && rho[2] > 0.0) {
+      const double alpha = 1.0 - std::sqrt(1.0 + 2.0 * s * rho[2] / rho[1]);
+      *W -= ((2.0 * alpha - alpha * alpha) / s) * (*v * v->transpose());
     }
-    const double D = 1.0 + 2.0 * s * rho[2] / rho[1];
-    const double alpha = 1.0 - std::sqrt(D);
-    const Eigen::Matrix<double, 1, 2> rtG = r->transpose() * *G;
-    *G = sqrt_rho1 * (*G - (alpha / s) * *r * rtG);
-    *r *= sqrt_rho1 / (1.0 - alpha);
+    *W *= rho[1];
+    *v *= rho[1];
     return rho[0];
   }
 

@@ -59,10 +59,15 @@ class ImageSampler {
                        double* dv) const {
     if (!(u >= 0.0 && v >= 0.0 && u < width_ && v < height_)) return false;
     const int x0 = static_cast<int>(u), y0 = static_cast<int>(v);
+    // The offsets' bounding box, without a branch per offset.
+    int min_x = offsets[0].x(), max_x = min_x, min_y = offsets[0].y(), max_y = min_y;
     for (const Eigen::Vector2i& o : offsets) {
-      const int x = x0 + o.x(), y = y0 + o.y();
-      if (x < 0 || y < 0 || x > width_ - 2 || y > height_ - 2) return false;
+      min_x = std::min(min_x, o.x());
+      max_x = std::max(max_x, o.x());
+      min_y = std::min(min_y, o.y());
+      max_y = std::max(max_y, o.y());
     }
+    if (x0 + min_x < 0 || y0 + min_y < 0 || x0 + max_x > width_ - 2 || y0 + max_y > height_ - 2) return false;
     const double fx = u - x0, fy = v - y0;
     const float* centre = data_ + y0 * stride_ + x0;
     for (std::size_t m = 0; m < N; ++m) {
