@@ -70,35 +70,37 @@ struct TrackingResidual {
     Eigen::Vector3d t;
   };
 
+  // Keeps a view of `observation`, which must outlive the residual (a
+  // batch's members point into the caller's blocks instead of copying them).
   explicit TrackingResidual(const PhotometricObservation<N>& observation)
-      : obs(observation), p_bk(observation.HostPointInBody()) {
-    obs.CheckTarget();
+      : obs(&observation), p_bk(observation.HostPointInBody()) {
+    obs->CheckTarget();
   }
 
   Frame MakeFrame(const PoseEvaluation* x) const {
-    const Eigen::Matrix3d& R_cl_b = obs.T_targetcam_body.linear();
-    return {R_cl_b * x[0].R, R_cl_b * x[0].t + obs.T_targetcam_body.translation()};
+    const Eigen::Matrix3d& R_cl_b = obs->T_targetcam_body.linear();
+    return {R_cl_b * x[0].R, R_cl_b * x[0].t + obs->T_targetcam_body.translation()};
   }
 
   // True if `other` composes the same Frame at every x.
   bool SharesFrame(const TrackingResidual& other) const {
-    return obs.T_targetcam_body.matrix() == other.obs.T_targetcam_body.matrix();
+    return obs->T_targetcam_body.matrix() == other.obs->T_targetcam_body.matrix();
   }
 
   // The point in the target camera.
   Eigen::Vector3d CameraPoint(const Frame& frame) const { return frame.R * p_bk + frame.t; }
 
-  void Prefetch(const Frame& frame) const { obs.PrefetchInCamera(CameraPoint(frame)); }
+  void Prefetch(const Frame& frame) const { obs->PrefetchInCamera(CameraPoint(frame)); }
 
   // Residuals, and their linearisation when `lin` is not null.
   void Evaluate(const Frame& frame, double* residuals, Linearization* lin) const {
     const Eigen::Vector3d p_cl = CameraPoint(frame);
     if (lin == nullptr) {
-      obs.ResidualsInCamera(p_cl, residuals, nullptr, nullptr);
+      obs->ResidualsInCamera(p_cl, residuals, nullptr, nullptr);
       return;
     }
     Eigen::Matrix<double, 2, 3> P;
-    obs.ResidualsInCamera(p_cl, residuals, &lin->G, &P);  // G, P zero outside
+    obs->ResidualsInCamera(p_cl, residuals, &lin->G, &P);  // G, P zero outside
     for (int row = 0; row < 2; ++row) {
       const Eigen::Vector3d d = frame.R.transpose() * P.row(row).transpose();
       lin->D.template block<1, 3>(row, 0) = d.transpose();
@@ -106,7 +108,7 @@ struct TrackingResidual {
     }
   }
 
-  PhotometricObservation<N> obs;
+  const PhotometricObservation<N>* obs;
   Eigen::Vector3d p_bk;
 };
 
@@ -129,12 +131,13 @@ struct BAResidual {
     const PoseEvaluation* x;
   };
 
+  // Keeps a view of `observation`, which must outlive the residual.
   // first_estimates: host, target (pose storage, read here); null = the
   // current estimate.
   explicit BAResidual(const PhotometricObservation<N>& observation,
                       std::array<const double*, 2> first_estimates = {nullptr, nullptr})
-      : obs(observation), p_bk(observation.HostPointInBody()) {
-    obs.CheckTarget();
+      : obs(&observation), p_bk(observation.HostPointInBody()) {
+    obs->CheckTarget();
     for (int i = 0; i < 2; ++i)
       if (first_estimates[i] != nullptr) first_estimate[i].emplace(first_estimates[i]);
   }
@@ -147,23 +150,23 @@ struct BAResidual {
   Frame MakeFrame(const PoseEvaluation* x) const { return {x}; }
   bool SharesFrame(const BAResidual&) const { return true; }
 
-  void Prefetch(const Frame& frame) const { obs.PrefetchTarget(TargetPoint(frame.x[0], frame.x[1])); }
+  void Prefetch(const Frame& frame) const { obs->PrefetchTarget(TargetPoint(frame.x[0], frame.x[1])); }
 
   void Evaluate(const Frame& frame, double* residuals, Linearization* lin) const {
     const PoseEvaluation& k = frame.x[0];
     const PoseEvaluation& f = frame.x[1];
     const Eigen::Vector3d p_bf = TargetPoint(k, f);
     if (lin == nullptr) {
-      obs.ResidualsAndJacobian(p_bf, residuals, nullptr, nullptr);
+      obs->ResidualsAndJacobian(p_bf, residuals, nullptr, nullptr);
       return;
     }
     Eigen::Matrix<double, 2, 3> B;
-    const bool inside = obs.ResidualsAndJacobian(p_bf, residuals, &lin->G, &B);  // G, B zero outside
+    const bool inside = obs->ResidualsAndJacobian(p_bf, residuals, &lin->G, &B);  // G, B zero outside
     if (inside && (first_estimate[0] || first_estimate[1])) {
       const PoseEvaluation& k0 = first_estimate[0] ? *first_estimate[0] : k;
       const PoseEvaluation& f0 = first_estimate[1] ? *first_estimate[1] : f;
       const Eigen::Vector3d p_bf0 = TargetPoint(k0, f0);
-      Geometry(obs.ProjectionJacobian(p_bf0), k0, f0, p_bf0, &lin->D);
+      Geometry(obs->ProjectionJacobian(p_bf0), k0, f0, p_bf0, &lin->D);
       return;
     }
     Geometry(B, k, f, p_bf, &lin->D);
@@ -180,7 +183,7 @@ struct BAResidual {
     target.template rightCols<3>() = B * Hat(p_bf);
   }
 
-  PhotometricObservation<N> obs;
+  const PhotometricObservation<N>* obs;
   Eigen::Vector3d p_bk;
   std::array<std::optional<PoseEvaluation>, 2> first_estimate;  // host, target, unpacked once
 };
@@ -193,8 +196,13 @@ class PhotometricFactor final : public ceres::SizedCostFunction<Residual::kNumRe
   static constexpr int kN = Residual::kNumResiduals;
   static constexpr int kPoses = Residual::kNumPoses;
 
-  explicit PhotometricFactor(const PhotometricObservation<kN>& observation) : residual_(observation) {}
-  explicit PhotometricFactor(Residual residual) : residual_(std::move(residual)) {}
+  // Owns a copy of the observation; `args` follow it to the Residual's
+  // constructor (e.g. BAResidual's first estimates).
+  template <typename... Args>
+  explicit PhotometricFactor(const PhotometricObservation<kN>& observation, Args&&... args)
+      : observation_(observation), residual_(observation_, std::forward<Args>(args)...) {}
+  PhotometricFactor(const PhotometricFactor&) = delete;
+  PhotometricFactor& operator=(const PhotometricFactor&) = delete;
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
     std::array<PoseEvaluation, kPoses> x = MakePoses(parameters, std::make_index_sequence<kPoses>());
@@ -220,7 +228,8 @@ class PhotometricFactor final : public ceres::SizedCostFunction<Residual::kNumRe
     return {PoseEvaluation(parameters[B])...};
   }
 
-  Residual residual_;
+  PhotometricObservation<kN> observation_;
+  Residual residual_;  // views observation_
 };
 
 template <int N>

@@ -309,7 +309,8 @@ std::vector<const PhotometricBlock<N>*> OrderedByPair(const std::vector<const Ph
 // The cost functions go to `owned`: the problem must not take ownership.
 // `first_estimates`, empty or one per pose index: the pose (storage, read
 // here) at which BA blocks take their geometric Jacobians (BAResidual), null
-// for the current estimate; not with automatic derivatives.
+// for the current estimate; not with automatic derivatives. The batches view
+// the blocks' observations: `blocks` must outlive the problem.
 template <int N>
 void AddBlocks(const std::vector<PhotometricBlock<N>>& blocks, BlockForm form, ceres::LossFunction* loss,
                const std::vector<double*>& poses, ceres::Problem* problem,
@@ -359,8 +360,8 @@ void AddBlocks(const std::vector<PhotometricBlock<N>>& blocks, BlockForm form, c
       problem->AddResidualBlock(owned->back().get(), loss, host, target);
     } else {
       CHECK(differentiation == Differentiation::kAnalytic) << "first-estimate Jacobians need analytic derivatives";
-      owned->push_back(std::make_unique<PhotometricBAFactor<N>>(
-          BAResidual<N>(b.obs, first_estimates_of(b.host_pose, b.target_pose))));
+      owned->push_back(
+          std::make_unique<PhotometricBAFactor<N>>(b.obs, first_estimates_of(b.host_pose, b.target_pose)));
       problem->AddResidualBlock(owned->back().get(), loss, host, target);
     }
   }

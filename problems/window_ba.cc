@@ -203,10 +203,10 @@ void WindowBA::Linearize(int touching, Eigen::MatrixXd* H, Eigen::VectorXd* g) c
   const std::unique_ptr<ceres::LossFunction> loss = MakeLoss(options_.loss, options_.loss_scale, kN);
   const std::vector<const double*> first_estimates = FirstEstimates();
   for (const PhotometricBlock<kN>& b : blocks) {
-    const PhotometricBAFactor<kN> factor(
-        first_estimates.empty()
-            ? BAResidual<kN>(b.obs)
-            : BAResidual<kN>(b.obs, {first_estimates[b.host_pose], first_estimates[b.target_pose]}));
+    const std::array<const double*, 2> first =
+        first_estimates.empty() ? std::array<const double*, 2>{nullptr, nullptr}
+                                : std::array<const double*, 2>{first_estimates[b.host_pose], first_estimates[b.target_pose]};
+    const PhotometricBAFactor<kN> factor(b.obs, first);
     const double* params[2] = {keyframes_[b.host_pose].T_w_b.data(), keyframes_[b.target_pose].T_w_b.data()};
     Eigen::Matrix<double, kN, 1> r;
     Eigen::Matrix<double, kN, 7, Eigen::RowMajor> Ja[2];

@@ -162,7 +162,7 @@ TEST(PhotometricFactor, FirstEstimateJacobiansKeepTheGaugeOfTheFirstEstimates) {
     const auto obs = RandomObservation<N>(rng, scene, 0, 1, T_bf_bk, DsoPattern8());
     const auto xk0 = PoseToVector(T_w_bk), xf0 = PoseToVector(T_w_bf);
     const PhotometricBAFactor<N> plain(obs);
-    const PhotometricBAFactor<N> first(BAResidual<N>(obs, {xk0.data(), xf0.data()}));
+    const PhotometricBAFactor<N> first(obs, std::array<const double*, 2>{xk0.data(), xf0.data()});
     const auto evaluate = [](const ceres::CostFunction& f, const double* xk, const double* xf,
                              Eigen::Matrix<double, N, 1>* r, Eigen::Matrix<double, N, 6>* Jk,
                              Eigen::Matrix<double, N, 6>* Jf) {
