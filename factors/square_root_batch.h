@@ -15,6 +15,8 @@
 //   r~ = sqrt(rho') / (1 - alpha) r,   J~ = sqrt(rho') (I - alpha r r^T / s) J,
 // and the batch accumulates H = sum J~^T J~, g = sum J~^T r~, c = sum rho(s).
 // Its residual (D + 1 values, D = 6 x poses) and Jacobian are
+//   J_c = [L^T; 0],   r_c = [L^-1 g; sqrt(c - |..|^2)]
+// with H = L L^T (Cholesky) where H is well conditioned, otherwise
 //   J_c = [Lambda^1/2 V^T; 0],   r_c = [Lambda^-1/2 V^T g; sqrt(c - |..|^2)]
 // with H = V Lambda V^T (eigenvalues below a relative 1e-12 dropped), so that
 //   J_c^T J_c = H,   J_c^T r_c = g,   |r_c|^2 = c:
@@ -39,6 +41,7 @@
 #include <glog/logging.h>
 
 #include <Eigen/Core>
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
@@ -78,25 +81,9 @@ class SquareRootBatch final : public ceres::CostFunction {
       r_c[0] = std::sqrt(system.c);
       return true;
     }
-    const Eigen::Matrix<double, kD, kD>& H = system.H;
-    const Eigen::Matrix<double, kD, 1>& g = system.g;
-    const double c = system.c;
-    // Square root of H by its eigen-decomposition (H is only semi-definite:
-    // a BA pair sees relative motion, 6 of its 12 directions).
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, kD, kD>> eigen(H);
-    const auto& lambda = eigen.eigenvalues();
-    const double threshold = 1e-12 * std::max(lambda.maxCoeff(), 0.0);
     Eigen::Matrix<double, kD + 1, kD> J_c = Eigen::Matrix<double, kD + 1, kD>::Zero();
     r_c.setZero();
-    double explained = 0.0;
-    for (int k = 0; k < kD; ++k) {
-      if (!(lambda[k] > threshold)) continue;
-      const double root = std::sqrt(lambda[k]);
-      J_c.row(k) = root * eigen.eigenvectors().col(k).transpose();
-      r_c[k] = eigen.eigenvectors().col(k).dot(g) / root;
-      explained += r_c[k] * r_c[k];
-    }
-    r_c[kD] = std::sqrt(std::max(0.0, c - explained));
+    SquareRoot(system.H, system.g, system.c, &J_c, &r_c);
     for (int b = 0; b < kPoses; ++b) {
       if (jacobians[b] == nullptr) continue;
       Eigen::Map<Eigen::Matrix<double, kD + 1, 7, Eigen::RowMajor>> ambient(jacobians[b]);
@@ -191,6 +178,41 @@ class SquareRootBatch final : public ceres::CostFunction {
       system_.valid = true;
     }
     return system_;
+  }
+
+  // A square root of the system: J_c^T J_c = H, J_c^T r_c = g, |r_c|^2 = c.
+  // Where H is well conditioned (tracking's single pose, nearly always),
+  // its Cholesky factor H = L L^T gives J_c = [L^T; 0], r_c = [L^-1 g; ..];
+  // otherwise (a BA pair sees relative motion only: 6 of its 12 directions)
+  // the eigen-decomposition H = V Lambda V^T with the eigenvalues below a
+  // relative 1e-12 dropped. Both explain g^T H^+ g of the cost; the last
+  // entry carries the rest.
+  static void SquareRoot(const Eigen::Matrix<double, kD, kD>& H, const Eigen::Matrix<double, kD, 1>& g, double c,
+                         Eigen::Matrix<double, kD + 1, kD>* J_c, Eigen::Map<Eigen::Matrix<double, kD + 1, 1>>* r_c) {
+    double explained = 0.0;
+    const Eigen::LLT<Eigen::Matrix<double, kD, kD>> cholesky(H);
+    const auto& L = cholesky.matrixLLT();
+    const double largest = H.diagonal().maxCoeff();
+    bool well_conditioned = cholesky.info() == Eigen::Success && largest > 0.0;
+    for (int k = 0; k < kD && well_conditioned; ++k) well_conditioned = L(k, k) * L(k, k) > 1e-10 * largest;
+    if (well_conditioned) {
+      J_c->template topRows<kD>() = cholesky.matrixU();
+      const Eigen::Matrix<double, kD, 1> y = cholesky.matrixL().solve(g);
+      r_c->template head<kD>() = y;
+      explained = y.squaredNorm();
+    } else {
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, kD, kD>> eigen(H);
+      const auto& lambda = eigen.eigenvalues();
+      const double threshold = 1e-12 * std::max(lambda.maxCoeff(), 0.0);
+      for (int k = 0; k < kD; ++k) {
+        if (!(lambda[k] > threshold)) continue;
+        const double root = std::sqrt(lambda[k]);
+        J_c->row(k) = root * eigen.eigenvectors().col(k).transpose();
+        (*r_c)[k] = eigen.eigenvectors().col(k).dot(g) / root;
+        explained += (*r_c)[k] * (*r_c)[k];
+      }
+    }
+    (*r_c)[kD] = std::sqrt(std::max(0.0, c - explained));
   }
 
   // Ceres' Corrector on one member (its residuals r and image gradients G,

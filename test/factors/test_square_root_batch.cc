@@ -227,6 +227,36 @@ TEST(SquareRootBatch, WithoutLossIsPlainLeastSquares) {
   ExpectSameSystem(Evaluate(per_block), Evaluate(batched), "no loss");
 }
 
+// One or two members see at most 2 or 4 of the pose's 6 directions: H is
+// singular, its Cholesky factor unusable, and the batch must fall back to
+// the eigen-decomposition and still give Ceres the per-block system (with
+// many members, as above, it takes the Cholesky factor).
+TEST(SquareRootBatch, RankDeficientTrackingSystemEqualsOneBlockPerObservation) {
+  const TestScene scene;
+  std::mt19937 rng(8);
+  const Eigen::Isometry3d T = RandomMotion(rng);
+  const auto loss = MakeLoss("huber", 9.0, 8);
+  PoseManifold manifold;
+  for (int count : {1, 2}) {
+    const auto observations = Observations(rng, scene, T, count);
+    auto x = PoseToVector(T * SE3Exp((Vector6d() << 0.01, 0, -0.01, 0, 0.002, 0).finished())), y = x;
+    ceres::Problem per_block(NotOwning()), batched(NotOwning());
+    per_block.AddParameterBlock(x.data(), 7, &manifold);
+    for (const auto& obs : observations)
+      per_block.AddResidualBlock(MakeTrackingFactor<8>(obs).release(), loss.get(), x.data());
+    batched.AddParameterBlock(y.data(), 7, &manifold);
+    batched.AddResidualBlock(
+        new SquareRootBatch<TrackingResidual<8>>(
+            std::vector<TrackingResidual<8>>(observations.begin(), observations.end()), loss.get()),
+        nullptr, y.data());
+    const System a = Evaluate(per_block), b = Evaluate(batched);
+    ASSERT_GT(a.cost, 0.0);
+    ExpectSameSystem(a, b, std::to_string(count) + " member(s)");
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(b.H);
+    EXPECT_LT(eigen.eigenvalues()[0], 1e-9 * eigen.eigenvalues().maxCoeff()) << "H is singular";
+  }
+}
+
 // Candidate steps are judged by the residual-only evaluation: its norm is
 // the same cost.
 TEST(SquareRootBatch, ResidualsWithoutJacobiansCarryTheSameCost) {
