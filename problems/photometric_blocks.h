@@ -155,17 +155,18 @@ struct PhotometricBlock {
   double rms = 0.0;                    // per-pixel RMS residual, under the pair's brightness
 };
 
-// The candidate block of `host` in `target` at T_tb_hb (target body <- host
-// body), appended to `blocks`; false (nothing appended) where the pattern
-// leaves the target image or its mask, the point is behind the camera, or a
-// target pixel is saturated. With `warp`, the pattern is warped into the
-// target (PatternWarp). Brightness is set later (FinishSelection).
+// The candidate block of `host` in `target`, whose camera sees the host
+// body frame at T_tcam_hb (target camera <- host body: the target view's
+// T_cam_body times target body <- host body, composed by the caller once for
+// all its points), appended to `blocks`; false (nothing appended) where the
+// pattern leaves the target image or its mask, the point is behind the
+// camera, or a target pixel is saturated. With `warp`, the pattern is warped
+// into the target (PatternWarp). Brightness is set later (FinishSelection).
 template <int N>
 bool AddCandidate(const HostSample<N>& host, const CameraView& host_view, const CameraView& target,
-                  const Eigen::Isometry3d& T_tb_hb, bool warp, double saturation, int host_pose, int target_pose,
+                  const Eigen::Isometry3d& T_tcam_hb, bool warp, double saturation, int host_pose, int target_pose,
                   int pair, int point, std::vector<PhotometricBlock<N>>* blocks) {
-  const Eigen::Vector3d p_tb = T_tb_hb * host.p_body;
-  const Eigen::Vector3d p_cam = target.T_cam_body * p_tb;
+  const Eigen::Vector3d p_cam = T_tcam_hb * host.p_body;
   if (p_cam.z() < kMinDepth) return false;
   const Eigen::Vector2d uv = target.intrinsics.Project(p_cam);
   if (!target.intrinsics.IsInside(uv, kPatternRadius)) return false;
@@ -182,15 +183,14 @@ bool AddCandidate(const HostSample<N>& host, const CameraView& host_view, const 
   obs.target_mask = target.mask;
   obs.offsets = PatternOf<N>();
   if (warp) {
-    const Eigen::Matrix3d R_target_host =
-        target.T_cam_body.linear() * T_tb_hb.linear() * host_view.T_cam_body.linear().transpose();
+    const Eigen::Matrix3d R_target_host = T_tcam_hb.linear() * host_view.T_cam_body.linear().transpose();
     obs.WarpPattern(PatternWarp(host_view.intrinsics, host.depth, R_target_host, target.intrinsics, p_cam));
   }
   // With a = 1, b = 0 the residuals are target - host.
   obs.a = 1.0;
   obs.b = 0.0;
   double r[N];
-  bool usable = obs.Residuals(p_tb, r);
+  bool usable = obs.ResidualsInCamera(p_cam, r, nullptr, nullptr);
   for (int m = 0; m < N && usable; ++m) {
     block.target_values[m] = r[m] + host.intensities[m];
     usable = block.target_values[m] < saturation;  // a clipped pixel says nothing about the motion

@@ -188,6 +188,8 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
       };
       const Eigen::Isometry3d T = PoseFromArray(x.data());
       const int stride = std::min(1 << level, std::max(1, options_.max_coarse_stride));
+      std::vector<Eigen::Isometry3d> T_cam_kf(n);  // current camera <- keyframe body, per camera
+      for (int l : cameras_) T_cam_kf[l] = views[l].T_cam_body * T;
       std::vector<PhotometricBlock<N>> blocks;
       blocks.reserve(2 * (hosts.size() / stride + 1));
       for (std::size_t index = 0; index < hosts.size(); index += stride) {
@@ -196,7 +198,7 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
         for (int l : cameras_) {
           if (!views[l].available || (!options_.cross_view && l != host->camera)) continue;
           const bool warp = warp_all || (warp_cross_view && l != host->camera);
-          AddCandidate(*host, keyframe_views[host->camera], views[l], T, warp, options_.saturation, 0, 1,
+          AddCandidate(*host, keyframe_views[host->camera], views[l], T_cam_kf[l], warp, options_.saturation, 0, 1,
                        host->camera * n + l, static_cast<int>(index), &blocks);
         }
       }

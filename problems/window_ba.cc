@@ -95,6 +95,13 @@ std::vector<PhotometricBlock<kN>> WindowBA::Select(const std::vector<std::vector
   std::vector<PhotometricBlock<kN>> blocks;
   blocks.reserve(most);
   const bool warp = options_.pattern_warp == "all";
+  // Camera j of keyframe l <- body of keyframe s, at pair_index(s, l, j).
+  std::vector<Eigen::Isometry3d> T_cam_host(n * n * cameras);
+  for (int s = 0; s < n; ++s)
+    for (int l = 0; l < n; ++l) {
+      const Eigen::Isometry3d T_l_s = T_w_b[l].inverse() * T_w_b[s];
+      for (int j = 0; j < cameras; ++j) T_cam_host[pair_index(s, l, j)] = views[l][j].T_cam_body * T_l_s;
+    }
   for (int s = 0; s < n; ++s) {
     for (int i = 0; i < static_cast<int>(keyframes_[s].points.size()); ++i) {
       const DepthPoint& dp = keyframes_[s].points[i];
@@ -106,8 +113,8 @@ std::vector<PhotometricBlock<kN>> WindowBA::Select(const std::vector<std::vector
       for (int l = 0; l < n; ++l) {
         if (l == s || !views[l][j].available) continue;
         if (touching >= 0 && s != touching && l != touching) continue;
-        AddCandidate(host, views[s][j], views[l][j], T_w_b[l].inverse() * T_w_b[s], warp, options_.saturation, s, l,
-                     pair_index(s, l, j), i, &blocks);
+        AddCandidate(host, views[s][j], views[l][j], T_cam_host[pair_index(s, l, j)], warp, options_.saturation,
+                     s, l, pair_index(s, l, j), i, &blocks);
       }
     }
   }
