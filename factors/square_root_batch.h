@@ -96,8 +96,44 @@ class SquareRootBatch final : public ceres::CostFunction {
 
   // The robustified system in tangent coordinates of the poses (for tests and
   // diagnostics): returns c = sum rho(s_i) and fills H and g.
+  //
+  // On x86-64 processors with AVX2 and FMA (asked at run time) this runs a
+  // copy of the accumulation compiled for them, with every member's
+  // evaluation inlined into it: about 15% less time per member than the
+  // portable copy (docs/measurements.md). The project itself is never built
+  // with -march: Debian's Eigen users (Ceres, PCL) are built without it, and
+  // Eigen's alignment of fixed-size types must agree across them; a target
+  // attribute changes the instructions of one function, not the types.
   double NormalEquations(const PoseEvaluation* x, Eigen::Matrix<double, kD, kD>* H,
                          Eigen::Matrix<double, kD, 1>* g) const {
+#if defined(__x86_64__) && defined(__GNUC__)
+    if (CpuHasAvx2Fma()) return NormalEquationsAvx2(x, H, g);
+#endif
+    return Accumulate(x, H, g);
+  }
+
+  // The same system from the portable copy, whatever the processor (the two
+  // differ by rounding only, fused multiply-adds in one and not the other).
+  double PortableNormalEquations(const PoseEvaluation* x, Eigen::Matrix<double, kD, kD>* H,
+                                 Eigen::Matrix<double, kD, 1>* g) const {
+    return Accumulate(x, H, g);
+  }
+
+ private:
+#if defined(__x86_64__) && defined(__GNUC__)
+  static bool CpuHasAvx2Fma() {
+    static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+    return has;
+  }
+  __attribute__((target("avx2,fma"), flatten)) double NormalEquationsAvx2(const PoseEvaluation* x,
+                                                                           Eigen::Matrix<double, kD, kD>* H,
+                                                                           Eigen::Matrix<double, kD, 1>* g) const {
+    return Accumulate(x, H, g);
+  }
+#endif
+
+  __attribute__((always_inline)) double Accumulate(const PoseEvaluation* x, Eigen::Matrix<double, kD, kD>* H,
+                                                   Eigen::Matrix<double, kD, 1>* g) const {
     std::array<double, kD * (kD + 1) / 2> upper{};  // H's upper triangle, column by column
     std::array<double, kD> gradient{};
     double c = 0.0;
@@ -137,7 +173,6 @@ class SquareRootBatch final : public ceres::CostFunction {
     return c;
   }
 
- private:
   template <std::size_t... B>
   static std::array<PoseEvaluation, kPoses> MakePoses(double const* const* parameters, std::index_sequence<B...>) {
     return {PoseEvaluation(parameters[B])...};

@@ -174,6 +174,37 @@ TEST(SquareRootBatch, BASystemEqualsOneBlockPerObservationAlsoWithAConstantBlock
   }
 }
 
+// The copy NormalEquations runs on this processor (the AVX2/FMA one where
+// there is one) and the portable copy form the same system, tracking and BA.
+template <typename Member>
+void ExpectBothCopiesAgree(const std::vector<PhotometricObservation<8>>& observations,
+                           const std::array<PoseEvaluation, Member::kNumPoses>& x) {
+  constexpr int kD = 6 * Member::kNumPoses;
+  const auto loss = MakeLoss("huber", 9.0, 8);
+  const SquareRootBatch<Member> batch(std::vector<Member>(observations.begin(), observations.end()), loss.get());
+  Eigen::Matrix<double, kD, kD> H, H_portable;
+  Eigen::Matrix<double, kD, 1> g, g_portable;
+  const double c = batch.NormalEquations(x.data(), &H, &g);
+  const double c_portable = batch.PortableNormalEquations(x.data(), &H_portable, &g_portable);
+  ASSERT_GT(c_portable, 0.0);
+  EXPECT_NEAR(c, c_portable, 1e-12 * c_portable);
+  EXPECT_LE((H - H_portable).norm(), 1e-12 * H_portable.norm());
+  EXPECT_LE((g - g_portable).norm(), 1e-12 * g_portable.norm());
+}
+
+TEST(SquareRootBatch, ProcessorSpecificAndPortableCopiesAgree) {
+  const TestScene scene;
+  std::mt19937 rng(9);
+  const Eigen::Isometry3d T = RandomMotion(rng);
+  const auto observations = Observations(rng, scene, T, 40);
+  const auto x = PoseToVector(T * SE3Exp((Vector6d() << 0.01, -0.02, 0.01, 0.004, -0.003, 0.002).finished()));
+  ExpectBothCopiesAgree<TrackingResidual<8>>(observations, {PoseEvaluation(x.data())});
+  const Eigen::Isometry3d T_w_bk = testing::RandomPose(rng, 2.0);
+  const auto xk = PoseToVector(T_w_bk);
+  const auto xf = PoseToVector(T_w_bk * T.inverse() * SE3Exp((Vector6d() << 0.02, 0, -0.01, 0, 0.003, 0).finished()));
+  ExpectBothCopiesAgree<BAResidual<8>>(observations, {PoseEvaluation(xk.data()), PoseEvaluation(xf.data())});
+}
+
 // The batch keeps the system it formed last: asked at a new point, it must
 // form the system there, and a lookup at the same point must give what a
 // fresh batch gives.
