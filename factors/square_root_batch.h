@@ -126,8 +126,8 @@ class SquareRootBatch final : public ceres::CostFunction {
     return has;
   }
   __attribute__((target("avx2,fma"), flatten)) double NormalEquationsAvx2(const PoseEvaluation* x,
-                                                                           Eigen::Matrix<double, kD, kD>* H,
-                                                                           Eigen::Matrix<double, kD, 1>* g) const {
+                                                                          Eigen::Matrix<double, kD, kD>* H,
+                                                                          Eigen::Matrix<double, kD, 1>* g) const {
     return Accumulate(x, H, g);
   }
 #endif
@@ -161,8 +161,7 @@ class SquareRootBatch final : public ceres::CostFunction {
         // array that the compiler can keep apart from the members' data.
         int k = 0;
         for (int col = 0; col < kD; ++col)
-          for (int row = 0; row <= col; ++row, ++k)
-            upper[k] += lin.D(0, row) * WD(0, col) + lin.D(1, row) * WD(1, col);
+          for (int row = 0; row <= col; ++row, ++k) upper[k] += lin.D(0, row) * WD(0, col) + lin.D(1, row) * WD(1, col);
         for (int col = 0; col < kD; ++col) gradient[col] += lin.D(0, col) * v[0] + lin.D(1, col) * v[1];
       }
     }

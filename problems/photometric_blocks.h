@@ -360,8 +360,7 @@ void AddBlocks(const std::vector<PhotometricBlock<N>>& blocks, BlockForm form, c
       problem->AddResidualBlock(owned->back().get(), loss, host, target);
     } else {
       CHECK(differentiation == Differentiation::kAnalytic) << "first-estimate Jacobians need analytic derivatives";
-      owned->push_back(
-          std::make_unique<PhotometricBAFactor<N>>(b.obs, first_estimates_of(b.host_pose, b.target_pose)));
+      owned->push_back(std::make_unique<PhotometricBAFactor<N>>(b.obs, first_estimates_of(b.host_pose, b.target_pose)));
       problem->AddResidualBlock(owned->back().get(), loss, host, target);
     }
   }

@@ -113,8 +113,8 @@ std::vector<PhotometricBlock<kN>> WindowBA::Select(const std::vector<std::vector
       for (int l = 0; l < n; ++l) {
         if (l == s || !views[l][j].available) continue;
         if (touching >= 0 && s != touching && l != touching) continue;
-        AddCandidate(host, views[s][j], views[l][j], T_cam_host[pair_index(s, l, j)], warp, options_.saturation,
-                     s, l, pair_index(s, l, j), i, &blocks);
+        AddCandidate(host, views[s][j], views[l][j], T_cam_host[pair_index(s, l, j)], warp, options_.saturation, s, l,
+                     pair_index(s, l, j), i, &blocks);
       }
     }
   }
@@ -211,8 +211,9 @@ void WindowBA::Linearize(int touching, Eigen::MatrixXd* H, Eigen::VectorXd* g) c
   const std::vector<const double*> first_estimates = FirstEstimates();
   for (const PhotometricBlock<kN>& b : blocks) {
     const std::array<const double*, 2> first =
-        first_estimates.empty() ? std::array<const double*, 2>{nullptr, nullptr}
-                                : std::array<const double*, 2>{first_estimates[b.host_pose], first_estimates[b.target_pose]};
+        first_estimates.empty()
+            ? std::array<const double*, 2>{nullptr, nullptr}
+            : std::array<const double*, 2>{first_estimates[b.host_pose], first_estimates[b.target_pose]};
     const PhotometricBAFactor<kN> factor(b.obs, first);
     const double* params[2] = {keyframes_[b.host_pose].T_w_b.data(), keyframes_[b.target_pose].T_w_b.data()};
     Eigen::Matrix<double, kN, 1> r;
