@@ -19,6 +19,14 @@ endif()
 # alignment assumptions would then differ between us and them.
 add_compile_options(-Wall -Wextra)
 
+# The square-root batch runs an AVX2/FMA copy of its accumulation where the
+# processor has both (chosen at run time). With PDLVO_PORTABLE it never does,
+# so that every x86-64 machine repeats a run to the bit.
+option(PDLVO_PORTABLE "Only portable code: no processor-specific copies chosen at run time" OFF)
+if(PDLVO_PORTABLE)
+  add_compile_definitions(PDLVO_PORTABLE)
+endif()
+
 option(PDLVO_WERROR "Treat compiler warnings as errors" OFF)
 if(PDLVO_WERROR)
   add_compile_options(-Werror)

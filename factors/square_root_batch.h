@@ -52,6 +52,15 @@
 #include "factors/photometric_factor.h"
 #include "geometry/pose_manifold.h"
 
+// The AVX2/FMA copy of the accumulation exists on x86-64 with GCC or Clang,
+// unless the build asks for portable code only (-DPDLVO_PORTABLE=ON: the
+// same results, to the bit, on every x86-64 machine).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(PDLVO_PORTABLE)
+#define PDLVO_AVX2_COPY 1
+#else
+#define PDLVO_AVX2_COPY 0
+#endif
+
 namespace pdlvo {
 
 template <typename Member>
@@ -106,7 +115,7 @@ class SquareRootBatch final : public ceres::CostFunction {
   // attribute changes the instructions of one function, not the types.
   double NormalEquations(const PoseEvaluation* x, Eigen::Matrix<double, kD, kD>* H,
                          Eigen::Matrix<double, kD, 1>* g) const {
-#if defined(__x86_64__) && defined(__GNUC__)
+#if PDLVO_AVX2_COPY
     if (CpuHasAvx2Fma()) return NormalEquationsAvx2(x, H, g);
 #endif
     return Accumulate(x, H, g);
@@ -120,7 +129,7 @@ class SquareRootBatch final : public ceres::CostFunction {
   }
 
  private:
-#if defined(__x86_64__) && defined(__GNUC__)
+#if PDLVO_AVX2_COPY
   static bool CpuHasAvx2Fma() {
     static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
     return has;
