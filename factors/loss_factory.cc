@@ -19,7 +19,7 @@ std::unique_ptr<ceres::LossFunction> MakeLoss(const std::string& name, double sc
                      std::to_string(scale_per_residual));
   if (residuals_per_block < 1) throw InputError("loss '" + name + "': a block needs at least one residual");
   const double a = scale_per_residual * std::sqrt(static_cast<double>(residuals_per_block));
-  if (name == "huber") return std::make_unique<ceres::HuberLoss>(a);
+  if (name == "huber") return std::make_unique<HuberLoss>(a);
   if (name == "cauchy") return std::make_unique<ceres::CauchyLoss>(a);
   if (name == "tukey") return std::make_unique<ceres::TukeyLoss>(a);
   if (name == "soft_l1") return std::make_unique<ceres::SoftLOneLoss>(a);

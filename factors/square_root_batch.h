@@ -40,8 +40,8 @@
 #include <ceres/loss_function.h>
 #include <glog/logging.h>
 
-#include <Eigen/Core>
 #include <Eigen/Cholesky>
+#include <Eigen/Core>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
@@ -49,6 +49,7 @@
 #include <utility>
 #include <vector>
 
+#include "factors/loss_factory.h"
 #include "factors/photometric_factor.h"
 #include "geometry/pose_manifold.h"
 
@@ -70,9 +71,10 @@ class SquareRootBatch final : public ceres::CostFunction {
   static constexpr int kPoses = Member::kNumPoses;
   static constexpr int kD = 6 * kPoses;  // tangent dimension of the batch
 
-  // `loss` (not owned) may be null: plain least squares.
+  // `loss` (not owned) may be null: plain least squares. The factory's
+  // Huber loss is evaluated inline, any other through its virtual call.
   SquareRootBatch(std::vector<Member> members, const ceres::LossFunction* loss)
-      : members_(std::move(members)), loss_(loss) {
+      : members_(std::move(members)), loss_(loss), huber_(dynamic_cast<const HuberLoss*>(loss)) {
     CHECK(!members_.empty()) << "a batch needs at least one member";
     run_begin_ = Runs(members_);
     set_num_residuals(kD + 1);
@@ -116,34 +118,59 @@ class SquareRootBatch final : public ceres::CostFunction {
   double NormalEquations(const PoseEvaluation* x, Eigen::Matrix<double, kD, kD>* H,
                          Eigen::Matrix<double, kD, 1>* g) const {
 #if PDLVO_AVX2_COPY
-    if (CpuHasAvx2Fma()) return NormalEquationsAvx2(x, H, g);
+    if (CpuHasAvx2Fma())
+      return huber_ != nullptr ? NormalEquationsAvx2(InlineHuber{huber_}, x, H, g)
+                               : NormalEquationsAvx2(AnyLoss{loss_}, x, H, g);
 #endif
-    return Accumulate(x, H, g);
+    return PortableNormalEquations(x, H, g);
   }
 
   // The same system from the portable copy, whatever the processor (the two
   // differ by rounding only, fused multiply-adds in one and not the other).
   double PortableNormalEquations(const PoseEvaluation* x, Eigen::Matrix<double, kD, kD>* H,
                                  Eigen::Matrix<double, kD, 1>* g) const {
-    return Accumulate(x, H, g);
+    return huber_ != nullptr ? Accumulate(InlineHuber{huber_}, x, H, g) : Accumulate(AnyLoss{loss_}, x, H, g);
   }
 
  private:
+  // rho, rho', rho'' of a member's squared norm s, as the accumulation asks
+  // for them: any loss through its virtual call (none: rho = s) ...
+  struct AnyLoss {
+    const ceres::LossFunction* loss;
+    void operator()(double s, double rho[3]) const {
+      if (loss != nullptr) {
+        loss->Evaluate(s, rho);
+      } else {
+        rho[0] = s;
+        rho[1] = 1.0;
+        rho[2] = 0.0;
+      }
+    }
+  };
+  // ... or the factory's Huber loss, inlined into the accumulation.
+  struct InlineHuber {
+    const HuberLoss* loss;
+    void operator()(double s, double rho[3]) const { loss->Rho(s, rho); }
+  };
+
 #if PDLVO_AVX2_COPY
   static bool CpuHasAvx2Fma() {
     static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
     return has;
   }
-  __attribute__((target("avx2,fma"), flatten)) double NormalEquationsAvx2(const PoseEvaluation* x,
+  template <typename Loss>
+  __attribute__((target("avx2,fma"), flatten)) double NormalEquationsAvx2(const Loss& loss, const PoseEvaluation* x,
                                                                           Eigen::Matrix<double, kD, kD>* H,
                                                                           Eigen::Matrix<double, kD, 1>* g) const {
-    return Accumulate(x, H, g);
+    return Accumulate(loss, x, H, g);
   }
 #endif
 
-  __attribute__((always_inline)) double Accumulate(const PoseEvaluation* x, Eigen::Matrix<double, kD, kD>* H,
+  template <typename Loss>
+  __attribute__((always_inline)) double Accumulate(const Loss& loss, const PoseEvaluation* x,
+                                                   Eigen::Matrix<double, kD, kD>* H,
                                                    Eigen::Matrix<double, kD, 1>* g) const {
-    std::array<double, kD * (kD + 1) / 2> upper{};  // H's upper triangle, column by column
+    std::array<double, kD*(kD + 1) / 2> upper{};  // H's upper triangle, column by column
     std::array<double, kD> gradient{};
     double c = 0.0;
     Eigen::Matrix<double, kN, 1> r;
@@ -164,7 +191,7 @@ class SquareRootBatch final : public ceres::CostFunction {
         // only the 2 x 2 W = G~^T G~ and the 2-vector v = G~^T r~ (Robustify).
         Eigen::Matrix2d W;
         Eigen::Vector2d v;
-        c += Robustify(r, lin.G, &W, &v);
+        c += Robustify(loss, r, lin.G, &W, &v);
         const Eigen::Matrix<double, 2, kD> WD = W * lin.D;
         // D^T (W D), upper triangle only (H is symmetric), summed in a local
         // array that the compiler can keep apart from the members' data.
@@ -265,14 +292,14 @@ class SquareRootBatch final : public ceres::CostFunction {
   //   G~^T r~ = rho' / (1 - alpha) (1 - k s) G^T r = rho' G^T r,
   // so no square root is taken unless the loss has curvature (rho'' > 0).
   // Fills W = G~^T G~ and v = G~^T r~; returns rho(s).
-  double Robustify(const Eigen::Matrix<double, kN, 1>& r, const Eigen::Matrix<double, kN, 2>& G, Eigen::Matrix2d* W,
-                   Eigen::Vector2d* v) const {
+  template <typename Loss>
+  static double Robustify(const Loss& loss, const Eigen::Matrix<double, kN, 1>& r,
+                          const Eigen::Matrix<double, kN, 2>& G, Eigen::Matrix2d* W, Eigen::Vector2d* v) {
     *W = G.transpose() * G;
     *v = G.transpose() * r;
     const double s = r.squaredNorm();
-    if (loss_ == nullptr) return s;
     double rho[3];
-    loss_->Evaluate(s, rho);
+    loss(s, rho);
     if (s > 0.0 && rho[2] > 0.0) {
       const double alpha = 1.0 - std::sqrt(1.0 + 2.0 * s * rho[2] / rho[1]);
       *W -= ((2.0 * alpha - alpha * alpha) / s) * (*v * v->transpose());
@@ -285,6 +312,7 @@ class SquareRootBatch final : public ceres::CostFunction {
   std::vector<Member> members_;
   std::vector<std::size_t> run_begin_;  // Runs(members_)
   const ceres::LossFunction* loss_;
+  const HuberLoss* huber_;  // loss_ if it is the factory's Huber loss, else null
   mutable System system_;
 };
 

@@ -1,5 +1,3 @@
-#include "factors/square_root_batch.h"
-
 #include <ceres/crs_matrix.h>
 #include <ceres/problem.h>
 #include <gtest/gtest.h>
@@ -7,6 +5,7 @@
 #include <random>
 
 #include "factors/loss_factory.h"
+#include "factors/square_root_batch.h"
 #include "geometry/pose_manifold.h"
 #include "testing/photometric_fixture.h"
 
@@ -89,7 +88,8 @@ TEST(SquareRootBatch, TrackingSystemEqualsOneBlockPerObservationForEveryLoss) {
       ceres::Problem plain(NotOwning());
       auto z = x0;
       plain.AddParameterBlock(z.data(), 7, &manifold);
-      for (const auto& obs : observations) plain.AddResidualBlock(MakeTrackingFactor<8>(obs).release(), nullptr, z.data());
+      for (const auto& obs : observations)
+        plain.AddResidualBlock(MakeTrackingFactor<8>(obs).release(), nullptr, z.data());
       EXPECT_LT(a.cost, 0.5 * Evaluate(plain).cost) << name;
     }
   }
@@ -130,10 +130,9 @@ TEST(SquareRootBatch, CurvatureOfTheLossIsCorrectedAsCeresDoes) {
   auto y = x0;
   ceres::Problem batched(NotOwning());
   batched.AddParameterBlock(y.data(), 7, &manifold);
-  batched.AddResidualBlock(
-      new SquareRootBatch<TrackingResidual<8>>(
-          std::vector<TrackingResidual<8>>(observations.begin(), observations.end()), &loss),
-      nullptr, y.data());
+  batched.AddResidualBlock(new SquareRootBatch<TrackingResidual<8>>(
+                               std::vector<TrackingResidual<8>>(observations.begin(), observations.end()), &loss),
+                           nullptr, y.data());
   const System a = per_block_system(&loss), b = Evaluate(batched);
   ExpectSameSystem(a, b, "steepening loss");
   // The curvature matters for these residuals: ignoring it changes the
@@ -205,6 +204,35 @@ TEST(SquareRootBatch, ProcessorSpecificAndPortableCopiesAgree) {
   ExpectBothCopiesAgree<BAResidual<8>>(observations, {PoseEvaluation(xk.data()), PoseEvaluation(xf.data())});
 }
 
+// The factory's Huber loss is evaluated inline; ceres::HuberLoss, the same
+// function, goes through its virtual call: both give the same system.
+TEST(SquareRootBatch, InlineHuberEqualsCeresHuberThroughItsVirtualCall) {
+  const TestScene scene;
+  std::mt19937 rng(12);
+  const Eigen::Isometry3d T = RandomMotion(rng);
+  const auto observations = Observations(rng, scene, T, 40);
+  const std::vector<TrackingResidual<8>> members(observations.begin(), observations.end());
+  const auto inline_huber = MakeLoss("huber", 9.0, 8);
+  const ceres::HuberLoss ceres_huber(9.0 * std::sqrt(8.0));
+  const SquareRootBatch<TrackingResidual<8>> a(members, inline_huber.get()), b(members, &ceres_huber);
+  // Far enough from T that some members are beyond the kink.
+  const auto x = PoseToVector(T * SE3Exp((Vector6d() << 0.04, -0.03, 0.02, 0.01, -0.008, 0.006).finished()));
+  const PoseEvaluation pose(x.data());
+  Eigen::Matrix<double, 6, 6> Ha, Hb;
+  Eigen::Matrix<double, 6, 1> ga, gb;
+  const double ca = a.NormalEquations(&pose, &Ha, &ga), cb = b.NormalEquations(&pose, &Hb, &gb);
+  double plain = 0.0;  // the cost without a loss: larger where members are beyond the kink
+  for (const TrackingResidual<8>& m : members) {
+    double r[8];
+    m.Evaluate(m.MakeFrame(&pose), r, nullptr);
+    for (double v : r) plain += v * v;
+  }
+  ASSERT_LT(cb, plain * (1.0 - 1e-6));
+  EXPECT_NEAR(ca, cb, 1e-12 * cb);
+  EXPECT_LE((Ha - Hb).norm(), 1e-12 * Hb.norm());
+  EXPECT_LE((ga - gb).norm(), 1e-12 * gb.norm());
+}
+
 // The batch keeps the system it formed last: asked at a new point, it must
 // form the system there, and a lookup at the same point must give what a
 // fresh batch gives.
@@ -252,7 +280,8 @@ TEST(SquareRootBatch, WithoutLossIsPlainLeastSquares) {
   PoseManifold manifold;
   ceres::Problem per_block(NotOwning()), batched(NotOwning());
   per_block.AddParameterBlock(x.data(), 7, &manifold);
-  for (const auto& obs : observations) per_block.AddResidualBlock(MakeTrackingFactor<8>(obs).release(), nullptr, x.data());
+  for (const auto& obs : observations)
+    per_block.AddResidualBlock(MakeTrackingFactor<8>(obs).release(), nullptr, x.data());
   batched.AddParameterBlock(y.data(), 7, &manifold);
   batched.AddResidualBlock(new SquareRootBatch<TrackingResidual<8>>(members, nullptr), nullptr, y.data());
   ExpectSameSystem(Evaluate(per_block), Evaluate(batched), "no loss");
