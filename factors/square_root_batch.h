@@ -40,8 +40,8 @@
 #include <ceres/loss_function.h>
 #include <glog/logging.h>
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
@@ -170,7 +170,7 @@ class SquareRootBatch final : public ceres::CostFunction {
   __attribute__((always_inline)) double Accumulate(const Loss& loss, const PoseEvaluation* x,
                                                    Eigen::Matrix<double, kD, kD>* H,
                                                    Eigen::Matrix<double, kD, 1>* g) const {
-    std::array<double, kD*(kD + 1) / 2> upper{};  // H's upper triangle, column by column
+    std::array<double, kD * (kD + 1) / 2> upper{};  // H's upper triangle, column by column
     std::array<double, kD> gradient{};
     double c = 0.0;
     Eigen::Matrix<double, kN, 1> r;

@@ -1,3 +1,5 @@
+#include "factors/square_root_batch.h"
+
 #include <ceres/crs_matrix.h>
 #include <ceres/problem.h>
 #include <gtest/gtest.h>
@@ -5,7 +7,6 @@
 #include <random>
 
 #include "factors/loss_factory.h"
-#include "factors/square_root_batch.h"
 #include "geometry/pose_manifold.h"
 #include "testing/photometric_fixture.h"
 
@@ -88,8 +89,7 @@ TEST(SquareRootBatch, TrackingSystemEqualsOneBlockPerObservationForEveryLoss) {
       ceres::Problem plain(NotOwning());
       auto z = x0;
       plain.AddParameterBlock(z.data(), 7, &manifold);
-      for (const auto& obs : observations)
-        plain.AddResidualBlock(MakeTrackingFactor<8>(obs).release(), nullptr, z.data());
+      for (const auto& obs : observations) plain.AddResidualBlock(MakeTrackingFactor<8>(obs).release(), nullptr, z.data());
       EXPECT_LT(a.cost, 0.5 * Evaluate(plain).cost) << name;
     }
   }
@@ -130,9 +130,10 @@ TEST(SquareRootBatch, CurvatureOfTheLossIsCorrectedAsCeresDoes) {
   auto y = x0;
   ceres::Problem batched(NotOwning());
   batched.AddParameterBlock(y.data(), 7, &manifold);
-  batched.AddResidualBlock(new SquareRootBatch<TrackingResidual<8>>(
-                               std::vector<TrackingResidual<8>>(observations.begin(), observations.end()), &loss),
-                           nullptr, y.data());
+  batched.AddResidualBlock(
+      new SquareRootBatch<TrackingResidual<8>>(
+          std::vector<TrackingResidual<8>>(observations.begin(), observations.end()), &loss),
+      nullptr, y.data());
   const System a = per_block_system(&loss), b = Evaluate(batched);
   ExpectSameSystem(a, b, "steepening loss");
   // The curvature matters for these residuals: ignoring it changes the
@@ -280,8 +281,7 @@ TEST(SquareRootBatch, WithoutLossIsPlainLeastSquares) {
   PoseManifold manifold;
   ceres::Problem per_block(NotOwning()), batched(NotOwning());
   per_block.AddParameterBlock(x.data(), 7, &manifold);
-  for (const auto& obs : observations)
-    per_block.AddResidualBlock(MakeTrackingFactor<8>(obs).release(), nullptr, x.data());
+  for (const auto& obs : observations) per_block.AddResidualBlock(MakeTrackingFactor<8>(obs).release(), nullptr, x.data());
   batched.AddParameterBlock(y.data(), 7, &manifold);
   batched.AddResidualBlock(new SquareRootBatch<TrackingResidual<8>>(members, nullptr), nullptr, y.data());
   ExpectSameSystem(Evaluate(per_block), Evaluate(batched), "no loss");
