@@ -19,26 +19,28 @@ BlockForm FormOf(const TrackingOptions& options) {
   return options.square_root_batch ? BlockForm::kSquareRootBatch : BlockForm::kAnalytic;
 }
 
-// The host samples of the keyframe's points in the cameras in use, per level
-// (empty where the pattern leaves the host image or mask), weighted by the
-// host gradient (GradientWeight(gradient_weight)) at the levels below
-// `weighted_below`.
+// The host samples of the keyframe's points in the cameras in use,
+// [level][point] (empty where the pattern leaves the host image or mask),
+// weighted by the host gradient with GradientWeight(gradient_weights[level]).
 template <int N>
 std::vector<std::vector<std::optional<HostSample<N>>>> SampleKeyframe(
     const std::vector<DepthPoint>& points, const std::vector<std::vector<CameraView>>& views,
-    const std::vector<int>& cameras, double gradient_weight, int weighted_below) {
-  std::vector<std::vector<std::optional<HostSample<N>>>> hosts;
-  hosts.reserve(points.size());
+    const std::vector<int>& cameras, const std::vector<double>& gradient_weights) {
+  std::vector<const DepthPoint*> used;
   for (const DepthPoint& dp : points) {
     if (std::find(cameras.begin(), cameras.end(), dp.camera) == cameras.end()) continue;
-    if (!views[0][dp.camera].available) continue;
-    auto& per_level = hosts.emplace_back(views.size());
-    for (std::size_t k = 0; k < views.size(); ++k) {
+    if (views[0][dp.camera].available) used.push_back(&dp);
+  }
+  std::vector<std::vector<std::optional<HostSample<N>>>> hosts(views.size());
+  for (std::size_t k = 0; k < views.size(); ++k) {
+    const int level = static_cast<int>(k);
+    hosts[k].resize(used.size());
+    for (std::size_t index = 0; index < used.size(); ++index) {
+      const DepthPoint& dp = *used[index];
       HostSample<N> sample;
-      const int level = static_cast<int>(k);
       if (SampleHost(views[k][dp.camera], dp.camera, dp.pixel, DepthAtLevel(dp, level), level,
-                     level < weighted_below ? gradient_weight : 0.0, &sample))
-        per_level[k] = sample;
+                     gradient_weights[k], &sample))
+        hosts[k][index] = sample;
     }
   }
   return hosts;
@@ -47,10 +49,12 @@ std::vector<std::vector<std::optional<HostSample<N>>>> SampleKeyframe(
 // The level's figures at its solution T (target body <- keyframe body) over
 // the blocks of its last solve: RMSE per pattern pixel, inliers, and per
 // camera pair the blocks, their RMSE and inliers; the explained variance is
-// 1 - sum r^2 / sum (target - pair mean)^2 over the pairs.
+// 1 - sum r^2 / sum (target - pair mean)^2 over the pairs. The figures are in
+// intensity units: with `weighted` (the level's pattern pixels carry gradient
+// weights) each residual is divided by its weight; otherwise the weights are 1.
 template <int N>
 void Summarise(const std::vector<PhotometricBlock<N>>& blocks,
-               const std::vector<std::vector<std::optional<HostSample<N>>>>& hosts, int level,
+               const std::vector<std::vector<std::optional<HostSample<N>>>>& hosts, int level, bool weighted,
                const Eigen::Isometry3d& T, int n, double loss_scale, TrackingLevelStats* stats,
                TrackingResult* result) {
   double sq = 0.0;
@@ -59,10 +63,10 @@ void Summarise(const std::vector<PhotometricBlock<N>>& blocks,
   Eigen::VectorXd pair_residual_sq = pair_sum, pair_inliers = pair_sum;
   for (const PhotometricBlock<N>& b : blocks) {
     double r[N];
-    b.obs.Residuals(Eigen::Vector3d(T * hosts[b.point][level]->p_body), r);
+    b.obs.Residuals(Eigen::Vector3d(T * hosts[level][b.point]->p_body), r);
     double block_sq = 0.0;
     for (int m = 0; m < N; ++m) {
-      r[m] /= b.obs.weights[m];  // the figures are in intensity units
+      if (weighted) r[m] /= b.obs.weights[m];
       block_sq += r[m] * r[m];
       const double target = r[m] + b.obs.a * b.obs.host_intensities[m] + b.obs.b;
       pair_sum[b.pair] += target;
@@ -141,16 +145,20 @@ void Tracker::SetKeyframe(const std::vector<ImagePyramid>& pyramids, const std::
   keyframe_views_.clear();
   for (int k = 0; k < levels_; ++k)
     keyframe_views_.push_back(MakeViews(rig_, keyframe_pyramids_, masks_, extrinsics, cameras_, k));
+  std::vector<double> gradient_weights;
+  for (int k = 0; k < levels_; ++k) gradient_weights.push_back(GradientWeightAt(k));
   hosts8_.clear();
   hosts1_.clear();
   if (options_.pattern_size == 8) {
-    hosts8_ = SampleKeyframe<8>(points, keyframe_views_, cameras_, options_.gradient_weight,
-                                options_.single_selection_below);
+    hosts8_ = SampleKeyframe<8>(points, keyframe_views_, cameras_, gradient_weights);
   } else {
-    hosts1_ = SampleKeyframe<1>(points, keyframe_views_, cameras_, options_.gradient_weight,
-                                options_.single_selection_below);
+    hosts1_ = SampleKeyframe<1>(points, keyframe_views_, cameras_, gradient_weights);
   }
   std::fill(brightness_.begin(), brightness_.end(), Brightness());
+}
+
+double Tracker::GradientWeightAt(int level) const {
+  return level < options_.single_selection_below ? options_.gradient_weight : 0.0;
 }
 
 template <int N>
@@ -191,9 +199,10 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
       std::vector<Eigen::Isometry3d> T_cam_kf(n);  // current camera <- keyframe body, per camera
       for (int l : cameras_) T_cam_kf[l] = views[l].T_cam_body * T;
       std::vector<PhotometricBlock<N>> blocks;
-      blocks.reserve(2 * (hosts.size() / stride + 1));
-      for (std::size_t index = 0; index < hosts.size(); index += stride) {
-        const std::optional<HostSample<N>>& host = hosts[index][level];
+      const std::vector<std::optional<HostSample<N>>>& level_hosts = hosts[level];
+      blocks.reserve(2 * (level_hosts.size() / stride + 1));
+      for (std::size_t index = 0; index < level_hosts.size(); index += stride) {
+        const std::optional<HostSample<N>>& host = level_hosts[index];
         if (!host) continue;
         for (int l : cameras_) {
           if (!views[l].available || (!options_.cross_view && l != host->camera)) continue;
@@ -242,7 +251,8 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
       solved = std::move(blocks);
     }
     if (!solved.empty())
-      Summarise(solved, hosts, level, PoseFromArray(x.data()), n, options_.loss_scale, &stats, &result);
+      Summarise(solved, hosts, level, GradientWeightAt(level) > 0.0, PoseFromArray(x.data()), n, options_.loss_scale,
+                &stats, &result);
     stats.time_ms = ElapsedMs(level_start);
     result.iterations += stats.iterations;
     result.levels.push_back(stats);

@@ -175,10 +175,15 @@ class Tracker {
   int num_levels() const { return levels_; }
 
  private:
-  // A keyframe point's host samples per level (empty where its pattern
-  // leaves the host image or mask at that level).
+  // The keyframe points' host samples, level by level (empty where a point's
+  // pattern leaves the host image or mask at that level), so that a level's
+  // selection reads one array in order.
   template <int N>
-  using HostSamples = std::vector<std::vector<std::optional<HostSample<N>>>>;  // [point][level]
+  using HostSamples = std::vector<std::vector<std::optional<HostSample<N>>>>;  // [level][point]
+
+  // The gradient weight's constant at `level` (TrackingOptions::gradient_weight
+  // at the refining levels, 0 = unweighted above them).
+  double GradientWeightAt(int level) const;
 
   template <int N>
   TrackingResult TrackImpl(const std::vector<ImagePyramid>& current, const Eigen::Isometry3d& initial,
