@@ -22,13 +22,11 @@ class BrightnessFit {
  public:
   BrightnessFit(const Brightness& current, double huber_scale) : current_(current), huber_scale_(huber_scale) {}
 
-  void Add(const IntensityPair* samples, int count) {
+  void Add(const double* host, const double* target, int count) {
     int i = 0;
-    for (; i + 2 <= count; i += 2) {
-      AddToLanes(Eigen::Array2d(samples[i].host, samples[i + 1].host),
-                 Eigen::Array2d(samples[i].target, samples[i + 1].target));
-    }
-    if (i < count) AddToFirstLane(samples[i]);
+    for (; i + 2 <= count; i += 2)
+      AddToLanes(Eigen::Map<const Eigen::Array2d>(host + i), Eigen::Map<const Eigen::Array2d>(target + i));
+    if (i < count) AddToFirstLane(host[i], target[i]);
   }
 
   // The weighted least-squares estimate; a is kept where the host values are
@@ -59,15 +57,15 @@ class BrightnessFit {
   }
 
   // The same for one sample, in the first lane.
-  void AddToFirstLane(const IntensityPair& s) {
-    const double abs_r = std::abs(s.target - (current_.a * s.host + current_.b));
+  void AddToFirstLane(double host, double target) {
+    const double abs_r = std::abs(target - (current_.a * host + current_.b));
     const double w = huber_scale_ / std::max(abs_r, huber_scale_);
-    const double wh = w * s.host;
+    const double wh = w * host;
     sw_[0] += w;
     sx_[0] += wh;
-    sy_[0] += w * s.target;
-    sxx_[0] += wh * s.host;
-    sxy_[0] += wh * s.target;
+    sy_[0] += w * target;
+    sxx_[0] += wh * host;
+    sxy_[0] += wh * target;
   }
 
   Brightness current_;
@@ -77,13 +75,13 @@ class BrightnessFit {
 
 }  // namespace
 
-Brightness EstimateBrightness(const IntensityPair* samples, int count, const Brightness& previous, double huber_scale,
-                              double min_a, double max_a) {
+Brightness EstimateBrightness(const double* host, const double* target, int count, const Brightness& previous,
+                              double huber_scale, double min_a, double max_a) {
   if (count < kMinSamples) return previous;
   Brightness current = previous;
   for (int iteration = 0; iteration < kIterations; ++iteration) {
     BrightnessFit fit(current, huber_scale);
-    fit.Add(samples, count);
+    fit.Add(host, target, count);
     current = fit.Next(min_a, max_a);
   }
   return current;

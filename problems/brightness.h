@@ -2,6 +2,7 @@
 // Brightness compensation between a host and a target image (docs/design.md 4.2):
 // target ~ a * host + b, estimated in closed form by robustly weighted least
 // squares over the current inliers' pattern intensities.
+#include <algorithm>
 #include <vector>
 
 namespace pdlvo {
@@ -11,23 +12,20 @@ struct Brightness {
   double b = 0.0;
 };
 
-struct IntensityPair {
-  double host;
-  double target;
-};
-
 // Huber-weighted (threshold huber_scale on the residual of the previous
-// estimate) least squares fit of target = a host + b, starting from
-// `previous`. With too few samples or a degenerate spread of host values,
-// only b is re-estimated (a kept); a stays within [min_a, max_a].
+// estimate) least squares fit of target = a host + b over `count` samples
+// (host[i], target[i]: one pattern pixel's intensities in the two images),
+// starting from `previous`. With too few samples or a degenerate spread of
+// host values, only b is re-estimated (a kept); a stays within [min_a, max_a].
 constexpr double kMinBrightnessGain = 0.33, kMaxBrightnessGain = 3.0;
-Brightness EstimateBrightness(const IntensityPair* samples, int count, const Brightness& previous,
+Brightness EstimateBrightness(const double* host, const double* target, int count, const Brightness& previous,
                               double huber_scale = 9.0, double min_a = kMinBrightnessGain,
                               double max_a = kMaxBrightnessGain);
-inline Brightness EstimateBrightness(const std::vector<IntensityPair>& samples, const Brightness& previous,
-                                     double huber_scale = 9.0, double min_a = kMinBrightnessGain,
-                                     double max_a = kMaxBrightnessGain) {
-  return EstimateBrightness(samples.data(), static_cast<int>(samples.size()), previous, huber_scale, min_a, max_a);
+inline Brightness EstimateBrightness(const std::vector<double>& host, const std::vector<double>& target,
+                                     const Brightness& previous, double huber_scale = 9.0,
+                                     double min_a = kMinBrightnessGain, double max_a = kMaxBrightnessGain) {
+  return EstimateBrightness(host.data(), target.data(), static_cast<int>(std::min(host.size(), target.size())),
+                            previous, huber_scale, min_a, max_a);
 }
 
 }  // namespace pdlvo

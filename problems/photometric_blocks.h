@@ -207,85 +207,148 @@ bool AddCandidate(const HostSample<N>& host, const CameraView& host_view, const 
   return true;
 }
 
-// The brightness of every pair that has blocks, re-estimated from their
-// pattern intensities starting from its current value. The samples are laid
-// out pair by pair in one array (a counting sort), so that each pair's fit
-// runs over contiguous memory.
+// The pattern intensities of a set of blocks laid out pair by pair in two
+// arrays (a counting sort), so that each pair's brightness fit and each
+// block's RMS read contiguous memory instead of the blocks themselves.
+struct PairSamples {
+  std::vector<int> begin;  // [pair]: the pair's first sample; the last entry is the end
+  std::vector<int> start;  // [block]: the block's first sample (its N samples follow)
+  std::vector<int> pair;   // [block]
+  std::vector<double> host, target;
+};
+
+// The samples of `blocks`, whose pairs are below `pairs`.
 template <int N>
-void EstimatePairBrightness(const BlockSelectionOptions& options, const std::vector<PhotometricBlock<N>>& blocks,
-                            std::vector<Brightness>* brightness) {
-  const int pairs = static_cast<int>(brightness->size());
-  std::vector<int> begin(pairs + 1, 0);
-  for (const PhotometricBlock<N>& b : blocks) {
-    CHECK(b.pair >= 0 && b.pair < pairs) << "block of an unknown pair";
-    begin[b.pair + 1] += N;
+PairSamples SamplesByPair(int pairs, const std::vector<PhotometricBlock<N>>& blocks) {
+  PairSamples out;
+  out.begin.assign(pairs + 1, 0);
+  out.start.resize(blocks.size());
+  out.pair.resize(blocks.size());
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    CHECK(blocks[i].pair >= 0 && blocks[i].pair < pairs) << "block of an unknown pair";
+    out.pair[i] = blocks[i].pair;
+    out.begin[blocks[i].pair + 1] += N;
   }
-  for (int p = 0; p < pairs; ++p) begin[p + 1] += begin[p];
-  std::vector<IntensityPair> samples(begin[pairs]);
-  std::vector<int> next(begin.begin(), begin.end() - 1);
-  for (const PhotometricBlock<N>& b : blocks) {
-    IntensityPair* out = samples.data() + next[b.pair];
-    for (int m = 0; m < N; ++m) out[m] = {b.obs.host_intensities[m], b.target_values[m]};
-    next[b.pair] += N;
+  for (int p = 0; p < pairs; ++p) out.begin[p + 1] += out.begin[p];
+  out.host.resize(out.begin[pairs]);
+  out.target.resize(out.begin[pairs]);
+  std::vector<int> next(out.begin.begin(), out.begin.end() - 1);
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    const int k = next[out.pair[i]];
+    out.start[i] = k;
+    for (int m = 0; m < N; ++m) {
+      out.host[k + m] = blocks[i].obs.host_intensities[m];
+      out.target[k + m] = blocks[i].target_values[m];
+    }
+    next[out.pair[i]] += N;
   }
-  for (int p = 0; p < pairs; ++p) {
-    const int count = begin[p + 1] - begin[p];
+  return out;
+}
+
+// The samples of the blocks i with keep[i], in the same layout (their order
+// within each pair kept).
+template <int N>
+PairSamples KeptSamples(const PairSamples& all, const std::vector<char>& keep) {
+  const int pairs = static_cast<int>(all.begin.size()) - 1;
+  PairSamples out;
+  out.begin.assign(pairs + 1, 0);
+  for (std::size_t i = 0; i < keep.size(); ++i)
+    if (keep[i]) out.begin[all.pair[i] + 1] += N;
+  for (int p = 0; p < pairs; ++p) out.begin[p + 1] += out.begin[p];
+  out.host.resize(out.begin[pairs]);
+  out.target.resize(out.begin[pairs]);
+  std::vector<int> next(out.begin.begin(), out.begin.end() - 1);
+  for (std::size_t i = 0; i < keep.size(); ++i) {
+    if (!keep[i]) continue;
+    const int k = next[all.pair[i]];
+    std::copy_n(all.host.begin() + all.start[i], N, out.host.begin() + k);
+    std::copy_n(all.target.begin() + all.start[i], N, out.target.begin() + k);
+    out.start.push_back(k);
+    out.pair.push_back(all.pair[i]);
+    next[all.pair[i]] += N;
+  }
+  return out;
+}
+
+// The brightness of every pair that has samples, re-estimated starting from
+// its current value.
+inline void EstimatePairBrightness(const BlockSelectionOptions& options, const PairSamples& samples,
+                                   std::vector<Brightness>* brightness) {
+  for (std::size_t p = 0; p + 1 < samples.begin.size(); ++p) {
+    const int first = samples.begin[p], count = samples.begin[p + 1] - first;
     if (count > 0)
-      (*brightness)[p] = EstimateBrightness(samples.data() + begin[p], count, (*brightness)[p], options.loss_scale);
+      (*brightness)[p] = EstimateBrightness(samples.host.data() + first, samples.target.data() + first, count,
+                                            (*brightness)[p], options.loss_scale);
   }
 }
 
-// Sets each block's per-pixel RMS under its pair's brightness.
+// Each block's per-pixel RMS residual under its pair's brightness.
 template <int N>
-void BlockRms(const std::vector<Brightness>& brightness, std::vector<PhotometricBlock<N>>* blocks) {
-  for (PhotometricBlock<N>& b : *blocks) {
-    const Brightness& ab = brightness[b.pair];
+std::vector<double> BlockRms(const std::vector<Brightness>& brightness, const PairSamples& samples) {
+  std::vector<double> rms(samples.start.size());
+  for (std::size_t i = 0; i < rms.size(); ++i) {
+    const Brightness& ab = brightness[samples.pair[i]];
+    const double* host = samples.host.data() + samples.start[i];
+    const double* target = samples.target.data() + samples.start[i];
     double sq = 0.0;
     for (int m = 0; m < N; ++m) {
-      const double r = b.target_values[m] - (ab.a * b.obs.host_intensities[m] + ab.b);
+      const double r = target[m] - (ab.a * host[m] + ab.b);
       sq += r * r;
     }
-    b.rms = std::sqrt(sq / N);
+    rms[i] = std::sqrt(sq / N);
   }
+  return rms;
 }
 
 // Re-estimates the brightness of every pair from its candidates (with
 // `estimate` and BrightnessMode::kEstimated; otherwise the brightness is used
 // as it is, or (1, 0) when fixed), leaves out the outliers under it (keeping
 // the order of the rest), re-estimates the brightness from the inliers, then
-// gives the blocks their pair's brightness and freezes what leaving the
-// image costs at the residuals of this estimate.
+// gives the blocks their pair's brightness and RMS and freezes what leaving
+// the image costs at the residuals of this estimate.
 template <int N>
 void FinishSelection(const BlockSelectionOptions& options, bool estimate, std::vector<PhotometricBlock<N>>* blocks,
                      std::vector<Brightness>* brightness) {
   const bool estimated = estimate && options.brightness == BrightnessMode::kEstimated;
   if (options.brightness == BrightnessMode::kFixed) std::fill(brightness->begin(), brightness->end(), Brightness());
-  if (estimated) EstimatePairBrightness(options, *blocks, brightness);
-  BlockRms(*brightness, blocks);
+  PairSamples samples = SamplesByPair<N>(static_cast<int>(brightness->size()), *blocks);
+  if (estimated) EstimatePairBrightness(options, samples, brightness);
+  std::vector<double> rms = BlockRms<N>(*brightness, samples);
   double threshold = options.outlier_rms;
-  if (options.adaptive_outliers && !blocks->empty()) {
-    std::vector<double> rms;
-    rms.reserve(blocks->size());
-    for (const PhotometricBlock<N>& b : *blocks) rms.push_back(b.rms);
-    std::nth_element(rms.begin(), rms.begin() + rms.size() / 2, rms.end());
-    threshold = std::max(threshold, 2.0 * rms[rms.size() / 2]);
+  if (options.adaptive_outliers && !rms.empty()) {
+    std::vector<double> sorted = rms;
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    threshold = std::max(threshold, 2.0 * sorted[sorted.size() / 2]);
   }
-  blocks->erase(std::remove_if(blocks->begin(), blocks->end(),
-                               [threshold](const PhotometricBlock<N>& b) { return b.rms > threshold; }),
-                blocks->end());
+  std::vector<char> keep(rms.size());
+  for (std::size_t i = 0; i < rms.size(); ++i) keep[i] = rms[i] <= threshold;
   if (estimated) {
-    EstimatePairBrightness(options, *blocks, brightness);
-    BlockRms(*brightness, blocks);
+    samples = KeptSamples<N>(samples, keep);
+    EstimatePairBrightness(options, samples, brightness);
+    rms = BlockRms<N>(*brightness, samples);
+  } else {
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < keep.size(); ++i)
+      if (keep[i]) rms[kept++] = rms[i];
+    rms.resize(kept);
   }
-  for (PhotometricBlock<N>& b : *blocks) {
+  // The inliers moved to the front in their order, then finished.
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < keep.size(); ++i) {
+    if (!keep[i]) continue;
+    if (kept != i) (*blocks)[kept] = std::move((*blocks)[i]);
+    PhotometricBlock<N>& b = (*blocks)[kept];
     const Brightness& ab = (*brightness)[b.pair];
+    b.rms = rms[kept];
     b.obs.a = ab.a;
     b.obs.b = ab.b;
     std::array<double, N> r;
     for (int m = 0; m < N; ++m)
       r[m] = b.obs.weights[m] * (b.target_values[m] - (ab.a * b.obs.host_intensities[m] + ab.b));
     b.obs.SetOutsideResiduals(r);
+    ++kept;
   }
+  blocks->erase(blocks->begin() + kept, blocks->end());
 }
 
 // The blocks ordered by pair, each pair's in their given order (a counting sort).
