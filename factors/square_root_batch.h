@@ -49,18 +49,10 @@
 #include <utility>
 #include <vector>
 
+#include "common/cpu_features.h"
 #include "factors/loss_factory.h"
 #include "factors/photometric_factor.h"
 #include "geometry/pose_manifold.h"
-
-// The AVX2/FMA copy of the accumulation exists on x86-64 with GCC or Clang,
-// unless the build asks for portable code only (-DPDLVO_PORTABLE=ON: the
-// same results, to the bit, on every x86-64 machine).
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(PDLVO_PORTABLE)
-#define PDLVO_AVX2_COPY 1
-#else
-#define PDLVO_AVX2_COPY 0
-#endif
 
 namespace pdlvo {
 
@@ -111,10 +103,7 @@ class SquareRootBatch final : public ceres::CostFunction {
   // On x86-64 processors with AVX2 and FMA (asked at run time) this runs a
   // copy of the accumulation compiled for them, with every member's
   // evaluation inlined into it: about 15% less time per member than the
-  // portable copy (docs/measurements.md). The project itself is never built
-  // with -march: Debian's Eigen users (Ceres, PCL) are built without it, and
-  // Eigen's alignment of fixed-size types must agree across them; a target
-  // attribute changes the instructions of one function, not the types.
+  // portable copy (docs/measurements.md; common/cpu_features.h).
   double NormalEquations(const PoseEvaluation* x, Eigen::Matrix<double, kD, kD>* H,
                          Eigen::Matrix<double, kD, 1>* g) const {
 #if PDLVO_AVX2_COPY
@@ -154,10 +143,6 @@ class SquareRootBatch final : public ceres::CostFunction {
   };
 
 #if PDLVO_AVX2_COPY
-  static bool CpuHasAvx2Fma() {
-    static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-    return has;
-  }
   template <typename Loss>
   __attribute__((target("avx2,fma"), flatten)) double NormalEquationsAvx2(const Loss& loss, const PoseEvaluation* x,
                                                                           Eigen::Matrix<double, kD, kD>* H,

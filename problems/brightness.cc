@@ -1,8 +1,10 @@
 #include "problems/brightness.h"
 
-#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+
+#include "common/cpu_features.h"
 
 namespace pdlvo {
 namespace {
@@ -12,27 +14,33 @@ namespace {
 constexpr int kIterations = 3;
 constexpr int kMinSamples = 8;
 
+// Four doubles, one per lane, as GCC and Clang lay out a vector: one AVX
+// register where the function is compiled for AVX2, two SSE2 registers
+// otherwise.
+typedef double Lanes __attribute__((vector_size(32)));
+
 // One reweighted iteration: samples weighted by Huber (threshold
-// huber_scale) on their residual under `current`. The sums run in two
-// interleaved lanes (samples 2i and 2i + 1), held as Eigen::Array2d so that
-// both lanes share each vector instruction and consecutive samples do not
-// wait for each other's additions; the weight is min(1, huber_scale / |r|)
-// without a branch.
+// huber_scale) on their residual under `current`. The sums run in four
+// interleaved lanes (samples 4i .. 4i + 3), so that the lanes share vector
+// instructions and consecutive samples do not wait for each other's
+// additions; the weight is min(1, huber_scale / |r|) without a branch. The
+// division bounds the loop: an AVX2 processor divides four lanes at once
+// (AddAvx2), SSE2 two.
 class BrightnessFit {
  public:
   BrightnessFit(const Brightness& current, double huber_scale) : current_(current), huber_scale_(huber_scale) {}
 
   void Add(const double* host, const double* target, int count) {
-    int i = 0;
-    for (; i + 2 <= count; i += 2)
-      AddToLanes(Eigen::Map<const Eigen::Array2d>(host + i), Eigen::Map<const Eigen::Array2d>(target + i));
-    if (i < count) AddToFirstLane(host[i], target[i]);
+#if PDLVO_AVX2_COPY
+    if (CpuHasAvx2Fma()) return AddAvx2(host, target, count);
+#endif
+    AddSamples(host, target, count);
   }
 
   // The weighted least-squares estimate; a is kept where the host values are
   // too flat to tell it, and stays within [min_a, max_a].
   Brightness Next(double min_a, double max_a) const {
-    const double sw = sw_.sum(), sx = sx_.sum(), sy = sy_.sum(), sxx = sxx_.sum(), sxy = sxy_.sum();
+    const double sw = Sum(sw_), sx = Sum(sx_), sy = Sum(sy_), sxx = Sum(sxx_), sxy = Sum(sxy_);
     const double mean_x = sx / sw, mean_y = sy / sw;
     const double var_x = sxx / sw - mean_x * mean_x;
     const double cov_xy = sxy / sw - mean_x * mean_y;
@@ -45,32 +53,54 @@ class BrightnessFit {
   }
 
  private:
-  void AddToLanes(const Eigen::Array2d& host, const Eigen::Array2d& target) {
-    const Eigen::Array2d abs_r = (target - (current_.a * host + current_.b)).abs();
-    const Eigen::Array2d w = huber_scale_ / abs_r.max(huber_scale_);  // exactly 1 within the threshold
-    const Eigen::Array2d wh = w * host;
-    sw_ += w;
-    sx_ += wh;
-    sy_ += w * target;
-    sxx_ += wh * host;
-    sxy_ += wh * target;
-  }
+  static double Sum(const Lanes& v) { return (v[0] + v[1]) + (v[2] + v[3]); }
 
-  // The same for one sample, in the first lane.
-  void AddToFirstLane(double host, double target) {
-    const double abs_r = std::abs(target - (current_.a * host + current_.b));
-    const double w = huber_scale_ / std::max(abs_r, huber_scale_);
-    const double wh = w * host;
-    sw_[0] += w;
-    sx_[0] += wh;
-    sy_[0] += w * target;
-    sxx_[0] += wh * host;
-    sxy_[0] += wh * target;
+#if PDLVO_AVX2_COPY
+  __attribute__((target("avx2,fma"), flatten)) void AddAvx2(const double* host, const double* target, int count) {
+    AddSamples(host, target, count);
+  }
+#endif
+
+  // The sums run in locals: the compiler cannot tell the members from the
+  // samples they are summed from, and would keep them in memory.
+  __attribute__((always_inline)) void AddSamples(const double* host, const double* target, int count) {
+    Lanes sw = sw_, sx = sx_, sy = sy_, sxx = sxx_, sxy = sxy_;
+    const double a = current_.a, b = current_.b, h = huber_scale_;
+    int i = 0;
+    for (; i + 4 <= count; i += 4) {
+      Lanes x, y;
+      std::memcpy(&x, host + i, sizeof(Lanes));
+      std::memcpy(&y, target + i, sizeof(Lanes));
+      const Lanes r = y - (a * x + b);
+      const Lanes abs_r = r < 0.0 ? -r : r;
+      const Lanes w = h / (abs_r > h ? abs_r : h);  // exactly 1 within the threshold
+      const Lanes wx = w * x;
+      sw += w;
+      sx += wx;
+      sy += w * y;
+      sxx += wx * x;
+      sxy += wx * y;
+    }
+    // The rest in the first lane.
+    for (; i < count; ++i) {
+      const double w = h / std::max(std::abs(target[i] - (a * host[i] + b)), h);
+      const double wx = w * host[i];
+      sw[0] += w;
+      sx[0] += wx;
+      sy[0] += w * target[i];
+      sxx[0] += wx * host[i];
+      sxy[0] += wx * target[i];
+    }
+    sw_ = sw;
+    sx_ = sx;
+    sy_ = sy;
+    sxx_ = sxx;
+    sxy_ = sxy;
   }
 
   Brightness current_;
   double huber_scale_;
-  Eigen::Array2d sw_ = Eigen::Array2d::Zero(), sx_ = sw_, sy_ = sw_, sxx_ = sw_, sxy_ = sw_;
+  Lanes sw_ = {0.0, 0.0, 0.0, 0.0}, sx_ = sw_, sy_ = sw_, sxx_ = sw_, sxy_ = sw_;
 };
 
 }  // namespace

@@ -33,7 +33,7 @@ TEST(Brightness, FewOrFlatSamplesKeepTheGain) {
 }
 
 TEST(Brightness, EverySampleCountsWhateverItsPlace) {
-  // An odd count: the last sample is left over by the fit's paired sums.
+  // A count that is no multiple of the fit's four lanes: the last three samples are left over.
   std::vector<double> hosts, targets;
   for (int i = 0; i < 11; ++i) {
     hosts.push_back(20.0 + 17.0 * i);
