@@ -106,9 +106,11 @@ struct PhotometricObservation {
     return w;
   }
 
-  // The point in the host body frame, p_bk.
+  // The point in the host body frame, p_bk = T_hostcam_body^-1 p_cj (the
+  // rigid inverse applied as R^T (p - t), without forming it).
   Eigen::Vector3d HostPointInBody() const {
-    return T_hostcam_body.inverse() * host_camera.Unproject(host_pixel, host_depth);
+    return T_hostcam_body.linear().transpose() *
+           (host_camera.Unproject(host_pixel, host_depth) - T_hostcam_body.translation());
   }
 
   Eigen::Vector2d TargetOffset(int m) const {

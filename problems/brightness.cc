@@ -14,11 +14,6 @@ namespace {
 constexpr int kIterations = 3;
 constexpr int kMinSamples = 8;
 
-// Four doubles, one per lane, as GCC and Clang lay out a vector: one AVX
-// register where the function is compiled for AVX2, two SSE2 registers
-// otherwise.
-typedef double Lanes __attribute__((vector_size(32)));
-
 // One reweighted iteration: samples weighted by Huber (threshold
 // huber_scale) on their residual under `current`. The sums run in four
 // interleaved lanes (samples 4i .. 4i + 3), so that the lanes share vector
@@ -53,7 +48,7 @@ class BrightnessFit {
   }
 
  private:
-  static double Sum(const Lanes& v) { return (v[0] + v[1]) + (v[2] + v[3]); }
+  static double Sum(const Lanes4d& v) { return (v[0] + v[1]) + (v[2] + v[3]); }
 
 #if PDLVO_AVX2_COPY
   __attribute__((target("avx2,fma"), flatten)) void AddAvx2(const double* host, const double* target, int count) {
@@ -64,17 +59,17 @@ class BrightnessFit {
   // The sums run in locals: the compiler cannot tell the members from the
   // samples they are summed from, and would keep them in memory.
   __attribute__((always_inline)) void AddSamples(const double* host, const double* target, int count) {
-    Lanes sw = sw_, sx = sx_, sy = sy_, sxx = sxx_, sxy = sxy_;
+    Lanes4d sw = sw_, sx = sx_, sy = sy_, sxx = sxx_, sxy = sxy_;
     const double a = current_.a, b = current_.b, h = huber_scale_;
     int i = 0;
     for (; i + 4 <= count; i += 4) {
-      Lanes x, y;
-      std::memcpy(&x, host + i, sizeof(Lanes));
-      std::memcpy(&y, target + i, sizeof(Lanes));
-      const Lanes r = y - (a * x + b);
-      const Lanes abs_r = r < 0.0 ? -r : r;
-      const Lanes w = h / (abs_r > h ? abs_r : h);  // exactly 1 within the threshold
-      const Lanes wx = w * x;
+      Lanes4d x, y;
+      std::memcpy(&x, host + i, sizeof(Lanes4d));
+      std::memcpy(&y, target + i, sizeof(Lanes4d));
+      const Lanes4d r = y - (a * x + b);
+      const Lanes4d abs_r = r < 0.0 ? -r : r;
+      const Lanes4d w = h / (abs_r > h ? abs_r : h);  // exactly 1 within the threshold
+      const Lanes4d wx = w * x;
       sw += w;
       sx += wx;
       sy += w * y;
@@ -100,7 +95,7 @@ class BrightnessFit {
 
   Brightness current_;
   double huber_scale_;
-  Lanes sw_ = {0.0, 0.0, 0.0, 0.0}, sx_ = sw_, sy_ = sw_, sxx_ = sw_, sxy_ = sw_;
+  Lanes4d sw_ = {0.0, 0.0, 0.0, 0.0}, sx_ = sw_, sy_ = sw_, sxx_ = sw_, sxy_ = sw_;
 };
 
 }  // namespace

@@ -64,14 +64,17 @@ void Summarise(const std::vector<PhotometricBlock<N>>& blocks,
   for (const PhotometricBlock<N>& b : blocks) {
     double r[N];
     b.obs.Residuals(Eigen::Vector3d(T * hosts[level][b.point]->p_body), r);
-    double block_sq = 0.0;
+    // The block's sums first, then the pair's (one dependent addition each).
+    double block_sq = 0.0, target_sum = 0.0, target_sq = 0.0;
     for (int m = 0; m < N; ++m) {
       if (weighted) r[m] /= b.obs.weights[m];
       block_sq += r[m] * r[m];
       const double target = r[m] + b.obs.a * b.obs.host_intensities[m] + b.obs.b;
-      pair_sum[b.pair] += target;
-      pair_sq[b.pair] += target * target;
+      target_sum += target;
+      target_sq += target * target;
     }
+    pair_sum[b.pair] += target_sum;
+    pair_sq[b.pair] += target_sq;
     pair_count[b.pair] += N;
     sq += block_sq;
     const bool inlier = block_sq <= N * 4.0 * loss_scale * loss_scale;

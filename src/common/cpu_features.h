@@ -19,6 +19,10 @@
 
 namespace pdlvo {
 
+// Four doubles as GCC and Clang lay out a vector: one AVX register where the
+// function is compiled for AVX2, two SSE2 registers otherwise.
+typedef double Lanes4d __attribute__((vector_size(32)));
+
 #if PDLVO_AVX2_COPY
 // True if this processor runs AVX2 and FMA instructions (asked once).
 inline bool CpuHasAvx2Fma() {
