@@ -19,9 +19,10 @@ endif()
 # alignment assumptions would then differ between us and them.
 add_compile_options(-Wall -Wextra)
 
-# The square-root batch runs an AVX2/FMA copy of its accumulation where the
-# processor has both (chosen at run time). With PDLVO_PORTABLE it never does,
-# so that every x86-64 machine repeats a run to the bit.
+# The square-root batch's accumulation and the brightness fit run AVX2/FMA
+# copies where the processor has both (chosen at run time,
+# src/common/cpu_features.h). With PDLVO_PORTABLE they never do, so that
+# every x86-64 machine repeats a run to the bit.
 option(PDLVO_PORTABLE "Only portable code: no processor-specific copies chosen at run time" OFF)
 if(PDLVO_PORTABLE)
   add_compile_definitions(PDLVO_PORTABLE)
