@@ -46,17 +46,48 @@ std::vector<std::vector<std::optional<HostSample<N>>>> SampleKeyframe(
   return hosts;
 }
 
+// The candidate blocks of every `stride`-th keyframe point (`hosts`, at the
+// level of the views) at the estimate T (current body <- keyframe body): each
+// point in every current camera in use, or in its own alone without
+// cross_view. Their pair is keyframe camera * n + current camera.
+template <int N>
+std::vector<PhotometricBlock<N>> SelectCandidates(
+    const std::vector<std::optional<HostSample<N>>>& hosts, int stride, const std::vector<CameraView>& keyframe_views,
+    const std::vector<CameraView>& views, const std::vector<int>& cameras, const Eigen::Isometry3d& T,
+    const TrackingOptions& options) {
+  const int n = static_cast<int>(views.size());
+  const bool warp_all = options.pattern_warp == "all";
+  const bool warp_cross_view = options.pattern_warp == "cross_view";
+  std::vector<Eigen::Isometry3d> T_cam_kf(n);  // current camera <- keyframe body, per camera
+  for (int l : cameras) T_cam_kf[l] = views[l].T_cam_body * T;
+  std::vector<PhotometricBlock<N>> blocks;
+  blocks.reserve(2 * (hosts.size() / stride + 1));
+  for (std::size_t index = 0; index < hosts.size(); index += stride) {
+    const std::optional<HostSample<N>>& host = hosts[index];
+    if (!host) continue;
+    for (int l : cameras) {
+      if (!views[l].available || (!options.cross_view && l != host->camera)) continue;
+      const bool warp = warp_all || (warp_cross_view && l != host->camera);
+      AddCandidate(*host, keyframe_views[host->camera], views[l], T_cam_kf[l], warp, options.saturation, 0, 1,
+                   host->camera * n + l, static_cast<int>(index), &blocks);
+    }
+  }
+  return blocks;
+}
+
 // The level's figures at its solution T (target body <- keyframe body) over
 // the blocks of its last solve: RMSE per pattern pixel, inliers, and per
 // camera pair the blocks, their RMSE and inliers; the explained variance is
 // 1 - sum r^2 / sum (target - pair mean)^2 over the pairs. The figures are in
 // intensity units: with `weighted` (the level's pattern pixels carry gradient
 // weights) each residual is divided by its weight; otherwise the weights are 1.
+// Compiled with every call inlined into it (flatten): it samples every block
+// of the level once more, and the calls cost a tenth of its time.
 template <int N>
-void Summarise(const std::vector<PhotometricBlock<N>>& blocks,
-               const std::vector<std::vector<std::optional<HostSample<N>>>>& hosts, int level, bool weighted,
-               const Eigen::Isometry3d& T, int n, double loss_scale, TrackingLevelStats* stats,
-               TrackingResult* result) {
+__attribute__((flatten)) void Summarise(const std::vector<PhotometricBlock<N>>& blocks,
+                                        const std::vector<std::vector<std::optional<HostSample<N>>>>& hosts, int level,
+                                        bool weighted, const Eigen::Isometry3d& T, int n, double loss_scale,
+                                        TrackingLevelStats* stats, TrackingResult* result) {
   double sq = 0.0;
   int inliers = 0, same_camera = 0, same_camera_inliers = 0;
   Eigen::VectorXd pair_sum = Eigen::VectorXd::Zero(n * n), pair_sq = pair_sum, pair_count = pair_sum;
@@ -180,8 +211,6 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
     if (current[c].num_levels() > 0) levels = std::min(levels, current[c].num_levels());
   }
   const std::vector<Eigen::Isometry3d> extrinsics = CaptureExtrinsics(rig_, twist);
-  const bool warp_all = options_.pattern_warp == "all";
-  const bool warp_cross_view = options_.pattern_warp == "cross_view";
   for (int level = levels - 1; level >= 0; --level) {
     const auto level_start = std::chrono::steady_clock::now();
     TrackingLevelStats stats;
@@ -197,23 +226,9 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
         *ms += ElapsedMs(phase_start);
         phase_start = std::chrono::steady_clock::now();
       };
-      const Eigen::Isometry3d T = PoseFromArray(x.data());
       const int stride = std::min(1 << level, std::max(1, options_.max_coarse_stride));
-      std::vector<Eigen::Isometry3d> T_cam_kf(n);  // current camera <- keyframe body, per camera
-      for (int l : cameras_) T_cam_kf[l] = views[l].T_cam_body * T;
-      std::vector<PhotometricBlock<N>> blocks;
-      const std::vector<std::optional<HostSample<N>>>& level_hosts = hosts[level];
-      blocks.reserve(2 * (level_hosts.size() / stride + 1));
-      for (std::size_t index = 0; index < level_hosts.size(); index += stride) {
-        const std::optional<HostSample<N>>& host = level_hosts[index];
-        if (!host) continue;
-        for (int l : cameras_) {
-          if (!views[l].available || (!options_.cross_view && l != host->camera)) continue;
-          const bool warp = warp_all || (warp_cross_view && l != host->camera);
-          AddCandidate(*host, keyframe_views[host->camera], views[l], T_cam_kf[l], warp, options_.saturation, 0, 1,
-                       host->camera * n + l, static_cast<int>(index), &blocks);
-        }
-      }
+      std::vector<PhotometricBlock<N>> blocks =
+          SelectCandidates(hosts[level], stride, keyframe_views, views, cameras_, PoseFromArray(x.data()), options_);
       lap(&stats.select_ms);
       FinishSelection(selection_, true, &blocks, &brightness);
       lap(&stats.brightness_ms);
