@@ -25,9 +25,10 @@ class BrightnessFit {
  public:
   BrightnessFit(const Brightness& current, double huber_scale) : current_(current), huber_scale_(huber_scale) {}
 
-  void Add(const double* host, const double* target, int count) {
+  // With `portable`, the portable copy whatever the processor.
+  void Add(const double* host, const double* target, int count, bool portable) {
 #if PDLVO_AVX2_COPY
-    if (CpuHasAvx2Fma()) return AddAvx2(host, target, count);
+    if (!portable && CpuHasAvx2Fma()) return AddAvx2(host, target, count);
 #endif
     AddSamples(host, target, count);
   }
@@ -98,18 +99,28 @@ class BrightnessFit {
   Lanes4d sw_ = {0.0, 0.0, 0.0, 0.0}, sx_ = sw_, sy_ = sw_, sxx_ = sw_, sxy_ = sw_;
 };
 
-}  // namespace
-
-Brightness EstimateBrightness(const double* host, const double* target, int count, const Brightness& previous,
-                              double huber_scale, double min_a, double max_a) {
+Brightness Estimate(const double* host, const double* target, int count, const Brightness& previous,
+                    double huber_scale, double min_a, double max_a, bool portable) {
   if (count < kMinSamples) return previous;
   Brightness current = previous;
   for (int iteration = 0; iteration < kIterations; ++iteration) {
     BrightnessFit fit(current, huber_scale);
-    fit.Add(host, target, count);
+    fit.Add(host, target, count, portable);
     current = fit.Next(min_a, max_a);
   }
   return current;
+}
+
+}  // namespace
+
+Brightness EstimateBrightness(const double* host, const double* target, int count, const Brightness& previous,
+                              double huber_scale, double min_a, double max_a) {
+  return Estimate(host, target, count, previous, huber_scale, min_a, max_a, false);
+}
+
+Brightness PortableEstimateBrightness(const double* host, const double* target, int count,
+                                      const Brightness& previous, double huber_scale, double min_a, double max_a) {
+  return Estimate(host, target, count, previous, huber_scale, min_a, max_a, true);
 }
 
 }  // namespace pdlvo

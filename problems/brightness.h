@@ -2,7 +2,8 @@
 // Brightness compensation between a host and a target image (docs/design.md 4.2):
 // target ~ a * host + b, estimated in closed form by robustly weighted least
 // squares over the current inliers' pattern intensities.
-#include <algorithm>
+#include <glog/logging.h>
+
 #include <vector>
 
 namespace pdlvo {
@@ -24,8 +25,16 @@ Brightness EstimateBrightness(const double* host, const double* target, int coun
 inline Brightness EstimateBrightness(const std::vector<double>& host, const std::vector<double>& target,
                                      const Brightness& previous, double huber_scale = 9.0,
                                      double min_a = kMinBrightnessGain, double max_a = kMaxBrightnessGain) {
-  return EstimateBrightness(host.data(), target.data(), static_cast<int>(std::min(host.size(), target.size())),
-                            previous, huber_scale, min_a, max_a);
+  CHECK_EQ(host.size(), target.size()) << "every host intensity needs its target intensity";
+  return EstimateBrightness(host.data(), target.data(), static_cast<int>(host.size()), previous, huber_scale, min_a,
+                            max_a);
 }
+
+// The same fit from its portable copy, whatever the processor: on x86-64
+// with AVX2 and FMA, EstimateBrightness runs a copy compiled for them
+// (common/cpu_features.h), which differs from this one by rounding only.
+Brightness PortableEstimateBrightness(const double* host, const double* target, int count,
+                                      const Brightness& previous, double huber_scale = 9.0,
+                                      double min_a = kMinBrightnessGain, double max_a = kMaxBrightnessGain);
 
 }  // namespace pdlvo

@@ -53,5 +53,27 @@ TEST(Brightness, EverySampleCountsWhateverItsPlace) {
   EXPECT_NEAR(again.b, moved.b, 1e-9);
 }
 
+// The copy chosen for this processor (AVX2/FMA where it has them) and the
+// portable one fit the same brightness, over counts with every remainder of
+// the fit's four lanes.
+TEST(Brightness, ProcessorSpecificAndPortableCopiesAgree) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> host(10, 240), unit(0, 1);
+  std::normal_distribution<double> noise(0, 4);
+  for (int count : {400, 401, 402, 403}) {
+    std::vector<double> hosts, targets;
+    for (int i = 0; i < count; ++i) {
+      hosts.push_back(host(rng));
+      targets.push_back(unit(rng) < 0.15 ? 255.0 * unit(rng) : 0.9 * hosts.back() + 8.0 + noise(rng));
+    }
+    const Brightness start{1.1, -3.0};
+    const Brightness chosen = EstimateBrightness(hosts, targets, start);
+    const Brightness portable = PortableEstimateBrightness(hosts.data(), targets.data(), count, start);
+    EXPECT_NEAR(chosen.a, 0.9, 0.05) << count;  // the fit worked, the outliers down-weighted
+    EXPECT_NEAR(chosen.a, portable.a, 1e-12) << count;
+    EXPECT_NEAR(chosen.b, portable.b, 1e-9) << count;
+  }
+}
+
 }  // namespace
 }  // namespace pdlvo
