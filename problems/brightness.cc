@@ -26,7 +26,7 @@ class BrightnessFit {
   BrightnessFit(const Brightness& current, double huber_scale) : current_(current), huber_scale_(huber_scale) {}
 
   // With `portable`, the portable copy whatever the processor.
-  void Add(const double* host, const double* target, int count, bool portable) {
+  void Add(const double* host, const double* target, int count, [[maybe_unused]] bool portable) {
 #if PDLVO_AVX2_COPY
     if (!portable && CpuHasAvx2Fma()) return AddAvx2(host, target, count);
 #endif
