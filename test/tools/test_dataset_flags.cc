@@ -1,6 +1,5 @@
 // The dataset flags as a user meets them, through the built pdlvo_associate.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdlib>
 #include <fstream>
@@ -8,6 +7,7 @@
 #include <string>
 
 #include "testing/read_text.h"
+#include "testing/run_tool.h"
 #include "testing/shared_data.h"
 #include "testing/temp_dir.h"
 
@@ -20,18 +20,9 @@ using testing::TempDir;
 const std::string kTool = PDLVO_BIN_DIR "/pdlvo_associate";
 const std::string kKitti = PDLVO_SHARED_DIR "/data/kitti_2011_09_26_sfnd";
 
-struct RunResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
+using RunResult = testing::ToolRun;
 
-RunResult RunAssociate(const TempDir& dir, const std::string& args) {
-  const std::string command =
-      "'" + kTool + "' " + args + " >'" + dir.File("stdout") + "' 2>'" + dir.File("stderr") + "'";
-  const int status = std::system(command.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ReadText(dir.File("stdout")), ReadText(dir.File("stderr"))};
-}
+RunResult RunAssociate(const TempDir& dir, const std::string& args) { return testing::RunTool(dir, kTool, args); }
 
 // Exit status 1 and one error line, the last on stderr (the dataset's
 // description and warnings may come before it).

@@ -1,7 +1,6 @@
 // Runs the built pdlvo_ba binary as a user would, on a short campus_day
 // render at half size.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -12,6 +11,7 @@
 #include <vector>
 
 #include "testing/read_text.h"
+#include "testing/run_tool.h"
 #include "testing/rendered_sequence.h"
 #include "testing/temp_dir.h"
 
@@ -27,22 +27,17 @@ const testing::RenderedSequence& Render() {
   return rendered;
 }
 
-struct RunResult {
-  int exit_code = -1;
-  std::string out, err, json_text;
+struct RunResult : testing::ToolRun {
+  std::string json_text;
 };
 
 RunResult RunBA(const std::string& args) {
   const TempDir& dir = Render().dir;
-  const std::string command = "'" PDLVO_BIN_DIR "/pdlvo_ba' --sequence=" + Render().path() + " --keyframes=0,2,4,6 " +
-                              args + " --json=" + dir.File("out.json") + " >'" + dir.File("stdout") + "' 2>'" +
-                              dir.File("stderr") + "'";
   std::remove(dir.File("out.json").c_str());
-  const int status = std::system(command.c_str());
   RunResult result;
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  result.out = ReadText(dir.File("stdout"));
-  result.err = ReadText(dir.File("stderr"));
+  const std::string tool_args =
+      "--sequence=" + Render().path() + " --keyframes=0,2,4,6 " + args + " --json=" + dir.File("out.json");
+  static_cast<testing::ToolRun&>(result) = testing::RunTool(dir, PDLVO_BIN_DIR "/pdlvo_ba", tool_args);
   result.json_text = ReadText(dir.File("out.json"));
   return result;
 }

@@ -1,7 +1,6 @@
 // Runs the built pdlvo_eval binary as a user would.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -17,6 +16,7 @@
 #include "io/trajectory_io.h"
 #include "testing/flat_json.h"
 #include "testing/read_text.h"
+#include "testing/run_tool.h"
 #include "testing/shared_data.h"
 #include "testing/temp_dir.h"
 
@@ -30,23 +30,10 @@ using testing::TempDir;
 const std::string kTool = PDLVO_BIN_DIR "/pdlvo_eval";
 const std::string kTrajectories = PDLVO_SHARED_DIR "/data/trajectories/";
 
-struct RunResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
+using RunResult = testing::ToolRun;
 
 // Runs pdlvo_eval with `args`, capturing stdout and stderr in `dir`.
-RunResult RunEval(const TempDir& dir, const std::string& args) {
-  const std::string command = "'" + kTool + "' " + args + " >'" + dir.File("stdout") + "' 2>'" +
-                              dir.File("stderr") + "'";
-  const int status = std::system(command.c_str());
-  RunResult result;
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  result.out = ReadText(dir.File("stdout"));
-  result.err = ReadText(dir.File("stderr"));
-  return result;
-}
+RunResult RunEval(const TempDir& dir, const std::string& args) { return testing::RunTool(dir, kTool, args); }
 
 void ExpectOneErrorLine(const RunResult& result, const std::string& part) {
   EXPECT_EQ(result.exit_code, 1);

@@ -4,7 +4,6 @@
 #include <opencv2/imgproc.hpp>
 #include <pcl/io/pcd_io.h>
 
-#include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -18,6 +17,7 @@
 #include "synthetic/synthesizer.h"
 #include "testing/flat_json.h"
 #include "testing/read_text.h"
+#include "testing/run_tool.h"
 #include "testing/temp_dir.h"
 
 namespace pdlvo {
@@ -47,21 +47,11 @@ std::string Sequence() {
   return rendered.dir.File("seq");
 }
 
-struct RunResult {
-  int exit_code = -1;
-  std::string out, err;
-};
+using RunResult = testing::ToolRun;
 
 // pdlvo_run with `args`, its output folder `dir`/o.
 RunResult RunTool(const TempDir& dir, const std::string& args) {
-  const std::string command = "'" + kTool + "' --out='" + dir.File("o") + "' " + args + " >'" + dir.File("stdout") +
-                              "' 2>'" + dir.File("stderr") + "'";
-  const int status = std::system(command.c_str());
-  RunResult result;
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  result.out = ReadText(dir.File("stdout"));
-  result.err = ReadText(dir.File("stderr"));
-  return result;
+  return testing::RunTool(dir, kTool, "--out='" + dir.File("o") + "' " + args);
 }
 
 TEST(PdlvoRun, WritesEveryOutput) {

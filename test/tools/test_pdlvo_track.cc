@@ -1,7 +1,6 @@
 // Runs the built pdlvo_track binary as a user would, on a car_speed render
 // whose cameras fire at staggered times.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -17,6 +16,7 @@
 #include "synthetic/synthesizer.h"
 #include "testing/flat_json.h"
 #include "testing/read_text.h"
+#include "testing/run_tool.h"
 #include "testing/temp_dir.h"
 
 namespace pdlvo {
@@ -47,9 +47,7 @@ const StaggeredCarSpeed& Render() {
   return rendered;
 }
 
-struct RunResult {
-  int exit_code = -1;
-  std::string err;
+struct RunResult : testing::ToolRun {
   std::string json_text;
   std::map<std::string, std::string> json;  // the scalar members
 };
@@ -64,13 +62,10 @@ std::string ArrayMember(const std::string& json, const std::string& key) {
 
 RunResult RunTrack(const std::string& args) {
   const TempDir& dir = Render().dir;
-  const std::string command = "'" PDLVO_BIN_DIR "/pdlvo_track' --sequence=" + dir.File("seq") + " " + args +
-                              " --json=" + dir.File("out.json") + " >/dev/null 2>'" + dir.File("stderr") + "'";
   std::remove(dir.File("out.json").c_str());
-  const int status = std::system(command.c_str());
   RunResult result;
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  result.err = ReadText(dir.File("stderr"));
+  const std::string tool_args = "--sequence=" + dir.File("seq") + " " + args + " --json=" + dir.File("out.json");
+  static_cast<testing::ToolRun&>(result) = testing::RunTool(dir, PDLVO_BIN_DIR "/pdlvo_track", tool_args);
   result.json_text = ReadText(dir.File("out.json"));
   if (!result.json_text.empty()) result.json = testing::ParseFlatJson(result.json_text);
   return result;
