@@ -174,22 +174,39 @@ TEST(SquareRootBatch, BASystemEqualsOneBlockPerObservationAlsoWithAConstantBlock
   }
 }
 
+// A batch's robustified system at x: c, H and g.
+template <typename Member>
+struct NormalSystem {
+  static constexpr int kD = 6 * Member::kNumPoses;
+  double c = 0.0;
+  Eigen::Matrix<double, kD, kD> H;
+  Eigen::Matrix<double, kD, 1> g;
+};
+
+// From the copy NormalEquations runs on this processor, or from the portable one.
+template <typename Member>
+NormalSystem<Member> SystemOf(const SquareRootBatch<Member>& batch, const PoseEvaluation* x, bool portable = false) {
+  NormalSystem<Member> out;
+  out.c = portable ? batch.PortableNormalEquations(x, &out.H, &out.g) : batch.NormalEquations(x, &out.H, &out.g);
+  return out;
+}
+
+template <typename Member>
+void ExpectSameNormalSystem(const NormalSystem<Member>& a, const NormalSystem<Member>& b) {
+  ASSERT_GT(b.c, 0.0);
+  EXPECT_NEAR(a.c, b.c, 1e-12 * b.c);
+  EXPECT_LE((a.H - b.H).norm(), 1e-12 * b.H.norm());
+  EXPECT_LE((a.g - b.g).norm(), 1e-12 * b.g.norm());
+}
+
 // The copy NormalEquations runs on this processor (the AVX2/FMA one where
 // there is one) and the portable copy form the same system, tracking and BA.
 template <typename Member>
 void ExpectBothCopiesAgree(const std::vector<PhotometricObservation<8>>& observations,
                            const std::array<PoseEvaluation, Member::kNumPoses>& x) {
-  constexpr int kD = 6 * Member::kNumPoses;
   const auto loss = MakeLoss("huber", 9.0, 8);
   const SquareRootBatch<Member> batch(std::vector<Member>(observations.begin(), observations.end()), loss.get());
-  Eigen::Matrix<double, kD, kD> H, H_portable;
-  Eigen::Matrix<double, kD, 1> g, g_portable;
-  const double c = batch.NormalEquations(x.data(), &H, &g);
-  const double c_portable = batch.PortableNormalEquations(x.data(), &H_portable, &g_portable);
-  ASSERT_GT(c_portable, 0.0);
-  EXPECT_NEAR(c, c_portable, 1e-12 * c_portable);
-  EXPECT_LE((H - H_portable).norm(), 1e-12 * H_portable.norm());
-  EXPECT_LE((g - g_portable).norm(), 1e-12 * g_portable.norm());
+  ExpectSameNormalSystem(SystemOf(batch, x.data()), SystemOf(batch, x.data(), true));
 }
 
 TEST(SquareRootBatch, ProcessorSpecificAndPortableCopiesAgree) {
@@ -219,19 +236,15 @@ TEST(SquareRootBatch, InlineHuberEqualsCeresHuberThroughItsVirtualCall) {
   // Far enough from T that some members are beyond the kink.
   const auto x = PoseToVector(T * SE3Exp((Vector6d() << 0.04, -0.03, 0.02, 0.01, -0.008, 0.006).finished()));
   const PoseEvaluation pose(x.data());
-  Eigen::Matrix<double, 6, 6> Ha, Hb;
-  Eigen::Matrix<double, 6, 1> ga, gb;
-  const double ca = a.NormalEquations(&pose, &Ha, &ga), cb = b.NormalEquations(&pose, &Hb, &gb);
+  const NormalSystem<TrackingResidual<8>> inline_system = SystemOf(a, &pose), virtual_system = SystemOf(b, &pose);
   double plain = 0.0;  // the cost without a loss: larger where members are beyond the kink
   for (const TrackingResidual<8>& m : members) {
     double r[8];
     m.Evaluate(m.MakeFrame(&pose), r, nullptr);
     for (double v : r) plain += v * v;
   }
-  ASSERT_LT(cb, plain * (1.0 - 1e-6));
-  EXPECT_NEAR(ca, cb, 1e-12 * cb);
-  EXPECT_LE((Ha - Hb).norm(), 1e-12 * Hb.norm());
-  EXPECT_LE((ga - gb).norm(), 1e-12 * gb.norm());
+  ASSERT_LT(virtual_system.c, plain * (1.0 - 1e-6));
+  ExpectSameNormalSystem(inline_system, virtual_system);
 }
 
 // The batch keeps the system it formed last: asked at a new point, it must
