@@ -36,7 +36,11 @@ DEFINE_string(twist, "init",
               "The body's motion that places cameras with a time offset (rig.yaml time_offset_s) at their capture "
               "time and deskews scans with per-point times, for both frames: init (the initial guess over the "
               "time between the two frames), gt (the ground truth over the step before each frame) or none.");
-DEFINE_bool(guesses, false, "Also try DSO-style alternative initial guesses if the first fails.");
+DEFINE_bool(guesses, false,
+            "Try the odometry's initial guesses in its order, taking the initial guess as the last step's motion "
+            "and the keyframe as the previous frame: the guess, the keyframe, the guess turned by 2 degrees "
+            "either way about each axis, half and twice the guess, the keyframe again. The first whose RMSE is "
+            "at most good_rmse (--config's, else 12) wins, else the lowest RMSE; --json's \"guess\" says which.");
 DEFINE_string(json, "", "Write the result as JSON to this file.");
 DEFINE_string(config, "",
               "Odometry config (YAML, as pdlvo_run --config; {} for the odometry's defaults): tracking takes its "
@@ -155,7 +159,8 @@ int main(int argc, char** argv) {
     const Eigen::Isometry3d init_estimated = T_estimated_frame_current * init * T_estimated_frame_keyframe.inverse();
     pdlvo::TrackingResult r =
         FLAGS_guesses
-            ? tracker.TrackWithGuesses(current, pdlvo::TrackingGuesses(init_estimated), 12.0, twist_frame)
+            ? tracker.TrackWithGuesses(current, pdlvo::TrackingGuesses(Eigen::Isometry3d::Identity(), init_estimated),
+                                       config.good_rmse, twist_frame)
             : tracker.Track(current, init_estimated, twist_frame);
     r.T_cur_kf = T_estimated_frame_current.inverse() * r.T_cur_kf * T_estimated_frame_keyframe;  // frame times
 
@@ -169,6 +174,7 @@ int main(int argc, char** argv) {
         "explained variance %.3f\n",
         r.rmse, r.residuals, 100.0 * r.inlier_fraction, 100.0 * r.same_camera_inlier_fraction, r.iterations,
         r.time_ms, r.explained_variance);
+    if (FLAGS_guesses) std::printf("from guess %d (0: the initial guess)\n", r.guess);
     for (const auto& l : r.levels)
       std::printf("  level %d: %5d blocks, rmse %7.3f, %2d iterations, %.1f ms (select %.1f, brightness %.1f, build "
                   "%.1f, evaluate %.1f, linear solve %.1f, rest of the solver %.1f)\n",
@@ -199,6 +205,7 @@ int main(int argc, char** argv) {
       json.AddNumber("trans_err_m", trans);
       json.AddNumber("rot_err_deg", rot);
     }
+    json.AddInteger("guess", r.guess);
     json.AddInteger("iterations", r.iterations);
     json.AddNumber("time_ms", r.time_ms);
     json.AddNumber("rmse", r.rmse);

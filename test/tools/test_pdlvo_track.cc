@@ -119,6 +119,28 @@ TEST(PdlvoTrack, ReportsEveryPairsFigures) {
   }
 }
 
+// A start turned 10 degrees off the truth leads the track into a wrong minimum
+// that still passes the verdict (measured: 0.71 m and 3.2 degrees off); with
+// --guesses one turned by the odometry's 2 degrees about an axis finds the
+// motion (5.6 cm off over the 1.6 m of two frames), and the JSON says which
+// guess won.
+TEST(PdlvoTrack, GuessesFindTheMotionFromATurnedStart) {
+  const std::string start = "--keyframe=15 --frame=17 --init=gt --perturb_rot_deg=10 --seed=1";
+  const RunResult alone = RunTrack(start);
+  const RunResult guesses = RunTrack(start + " --guesses");
+  ASSERT_EQ(guesses.exit_code, 0) << guesses.err;
+  ASSERT_EQ(guesses.json.at("success"), "true");
+  const double alone_error = alone.json.empty() ? 1e9 : std::stod(alone.json.at("trans_err_m"));
+  const double guesses_error = std::stod(guesses.json.at("trans_err_m"));
+  std::printf("10 degrees off: error %.4f m alone, %.4f m with guesses (guess %s)\n", alone_error, guesses_error,
+              guesses.json.at("guess").c_str());
+  EXPECT_EQ(alone.json.at("guess"), "0");
+  EXPECT_NE(guesses.json.at("guess"), "0");
+  EXPECT_LT(guesses_error, 0.1);
+  EXPECT_GT(alone_error, 0.3);
+  EXPECT_NE(guesses.out.find("from guess " + guesses.json.at("guess")), std::string::npos) << guesses.out;
+}
+
 TEST(PdlvoTrack, BadTwistIsOneErrorLine) {
   const RunResult r = RunTrack("--keyframe=16 --frame=17 --twist=sideways");
   EXPECT_EQ(r.exit_code, 1);
