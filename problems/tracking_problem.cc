@@ -341,10 +341,18 @@ std::vector<Eigen::Isometry3d> TrackingGuesses(const Eigen::Isometry3d& predicti
 
 std::vector<Eigen::Isometry3d> TrackingGuesses(const Eigen::Isometry3d& last, const Eigen::Isometry3d& step,
                                                double angle_rad) {
-  std::vector<Eigen::Isometry3d> guesses = TrackingGuesses(step * last, angle_rad);
-  guesses.push_back(SE3Exp(0.5 * SE3Log(step)) * last);
-  guesses.push_back(step * step * last);
-  guesses.push_back(last);
+  std::vector<Eigen::Isometry3d> candidates = TrackingGuesses(step * last, angle_rad);
+  candidates.push_back(SE3Exp(0.5 * SE3Log(step)) * last);
+  candidates.push_back(step * step * last);
+  candidates.push_back(last);
+  // An exact repeat would only track again: after a keyframe `last` is the
+  // identity (the second guess), and at rest the step is too.
+  std::vector<Eigen::Isometry3d> guesses;
+  for (const Eigen::Isometry3d& c : candidates) {
+    const bool repeat = std::any_of(guesses.begin(), guesses.end(),
+                                    [&c](const Eigen::Isometry3d& g) { return g.matrix() == c.matrix(); });
+    if (!repeat) guesses.push_back(c);
+  }
   return guesses;
 }
 

@@ -209,7 +209,8 @@ std::vector<Eigen::Isometry3d> TrackingGuesses(const Eigen::Isometry3d& predicti
 // The same around the constant-velocity prediction step * last (last: the
 // previous frame's T_cur_kf, step: its motion since the frame before), then,
 // as DSO tries them, half the step, twice the step and no step, for motion
-// that slows down, speeds up or stops (a turn that ends within a frame).
+// that slows down, speeds up or stops (a turn that ends within a frame);
+// exact repeats left out.
 std::vector<Eigen::Isometry3d> TrackingGuesses(const Eigen::Isometry3d& last, const Eigen::Isometry3d& step,
                                                double angle_rad = 0.035);
 

@@ -377,6 +377,24 @@ TEST(TrackingGuesses, HalfTwiceAndNoStepFollowTheRotatedPredictions) {
   EXPECT_TRUE(guesses[around.size() + 2].isApprox(last, 1e-12));
 }
 
+TEST(TrackingGuesses, ExactRepeatsAreLeftOut) {
+  const Eigen::Isometry3d step = MakeIsometry(SO3ExpQuaternion(Eigen::Vector3d(0.01, 0.0, 0.28)),
+                                              Eigen::Vector3d(0.2, 0.03, -0.01));
+  const Eigen::Isometry3d identity = Eigen::Isometry3d::Identity();
+  // After a keyframe the previous frame is the keyframe: "no step" is the
+  // second guess already.
+  const std::vector<Eigen::Isometry3d> after_keyframe = TrackingGuesses(identity, step);
+  ASSERT_EQ(after_keyframe.size(), TrackingGuesses(step).size() + 2);
+  EXPECT_TRUE(after_keyframe[1].isApprox(identity, 0.0));
+  EXPECT_TRUE(after_keyframe.back().isApprox(step * step, 1e-12));
+  // At rest after a keyframe: the identity and its six turns, once each.
+  const std::vector<Eigen::Isometry3d> at_rest = TrackingGuesses(identity, identity);
+  ASSERT_EQ(at_rest.size(), 7u);
+  EXPECT_TRUE(at_rest[0].isApprox(identity, 0.0));
+  for (std::size_t g = 1; g < at_rest.size(); ++g)
+    EXPECT_NEAR(SO3Log(Eigen::Matrix3d(at_rest[g].linear())).norm(), 0.035, 1e-12) << g;
+}
+
 // A turn in place of 12 degrees per frame at full size, tracked as if the
 // step before had turned three times as far (a turn that slows down within a
 // frame, as in fast_turns): the constant-velocity prediction and the
