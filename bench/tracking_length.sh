@@ -2,7 +2,7 @@
 # How long tracking makes the motion: frame k+gap tracked from the ground truth
 # against keyframe k, k = first, first+step, ..., last, and the ratio of the
 # estimated translation, projected on the true one, to the true one's length
-# (below 1: too short). Prints the median and mean over the pairs.
+# (below 1: too short). Prints each pair's ratio, then the median and mean.
 #   bench/tracking_length.sh SEQUENCE [first last step gap] [-- pdlvo_track flags]
 # e.g. bench/tracking_length.sh /tmp/ce100 10 66 4 2 -- --config=my.yaml
 # SEQUENCE is a pdlvo sequence with groundtruth.tum, one pose per frame in order.
@@ -46,6 +46,7 @@ for k in range(first, last + 1, step):
     ratios.append(dot(t_est, t_true) / dot(t_true, t_true))
 if not ratios:
     sys.exit('no track gave an estimate')
+print('per pair: ' + ' '.join('%.4f' % r for r in ratios))
 print('length ratio over %d pairs: median %.4f, mean %.4f' % (len(ratios), statistics.median(ratios),
                                                                statistics.mean(ratios)))
 PY

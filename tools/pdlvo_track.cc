@@ -27,6 +27,9 @@ DEFINE_string(init, "identity", "Initial T_cur_kf: identity, gt (ground truth), 
 DEFINE_double(perturb_rot_deg, 0.0, "Perturb the initial guess by a random rotation of this angle (degrees).");
 DEFINE_double(perturb_trans_m, 0.0, "Perturb the initial guess by a random translation of this length (m).");
 DEFINE_int32(seed, 1, "Seed of the perturbation.");
+DEFINE_double(init_translation_scale, 1.0,
+              "Scale the initial guess's translation by this factor (after --init, before the perturbation): "
+              "0.98 starts 2% short along the motion, to see whether tracking finds the length.");
 DEFINE_bool(cross_view, true, "Use all keyframe-camera x current-camera pairs (false: same camera only).");
 DEFINE_string(cameras, "all", "Cameras to use: all, or a list such as 0,2.");
 DEFINE_string(loss, "huber", "Robust loss: huber, cauchy, tukey, soft_l1, arctan, trivial.");
@@ -72,7 +75,7 @@ int main(int argc, char** argv) {
   pdlvo::tools::ParseFlags(
       &argc, &argv,
       "pdlvo_track --sequence=DIR [--format=auto|pdlvo|kitti|nclt] --keyframe=I --frame=J\n"
-      "            [--init=identity|gt|constant_velocity]\n"
+      "            [--init=identity|gt|constant_velocity] [--init_translation_scale=1]\n"
       "            [--perturb_rot_deg=X --perturb_trans_m=Y --seed=S] [--cross_view=true|false]\n"
       "            [--cameras=all|0,2,...] [--loss=huber --loss_scale=9] [--twist=init|gt|none] [--config=FILE]\n"
       "            [--json=FILE]\n"
@@ -117,6 +120,10 @@ int main(int argc, char** argv) {
     } else if (FLAGS_init != "identity") {
       throw pdlvo::InputError("--init must be identity, gt or constant_velocity, not '" + FLAGS_init + "'");
     }
+    if (!(FLAGS_init_translation_scale > 0.0))
+      throw pdlvo::InputError("--init_translation_scale must be positive, not " +
+                              pdlvo::ExactNumberText(FLAGS_init_translation_scale));
+    init.translation() *= FLAGS_init_translation_scale;
     if (FLAGS_perturb_rot_deg > 0.0 || FLAGS_perturb_trans_m > 0.0) {
       std::mt19937 rng(FLAGS_seed);
       std::normal_distribution<double> n(0.0, 1.0);

@@ -71,6 +71,17 @@ RunResult RunTrack(const std::string& args) {
   return result;
 }
 
+// The translation of t_cur_kf_m in a run's JSON.
+Eigen::Vector3d TranslationOf(const RunResult& r) {
+  const std::size_t at = r.json_text.find("\"t_cur_kf_m\": [");
+  double x = 0, y = 0, z = 0;
+  EXPECT_NE(at, std::string::npos) << r.json_text;
+  if (at != std::string::npos) {
+    EXPECT_EQ(std::sscanf(r.json_text.c_str() + at, "\"t_cur_kf_m\": [%lf, %lf, %lf]", &x, &y, &z), 3);
+  }
+  return Eigen::Vector3d(x, y, z);
+}
+
 // The cameras' capture times follow the body's motion given by --twist: the
 // ground truth's steps (each frame's cameras fire within the step before
 // it), the initial guess over the two frames, or none (every camera at the
@@ -92,16 +103,7 @@ TEST(PdlvoTrack, CameraTriggerTimesFollowTheMotion) {
   // Each choice reaches the problem: the estimates part by more than a
   // millimetre (measured 11.8 mm and 4.5 mm), even where their errors may come
   // out alike.
-  const auto translation = [](const RunResult& r) {
-    const std::size_t at = r.json_text.find("\"t_cur_kf_m\": [");
-    double x = 0, y = 0, z = 0;
-    EXPECT_NE(at, std::string::npos) << r.json_text;
-    if (at != std::string::npos) {
-      EXPECT_EQ(std::sscanf(r.json_text.c_str() + at, "\"t_cur_kf_m\": [%lf, %lf, %lf]", &x, &y, &z), 3);
-    }
-    return Eigen::Vector3d(x, y, z);
-  };
-  const Eigen::Vector3d t_gt = translation(gt), t_init = translation(init), t_none = translation(none);
+  const Eigen::Vector3d t_gt = TranslationOf(gt), t_init = TranslationOf(init), t_none = TranslationOf(none);
   std::printf("estimates part by %.4f m (init) and %.4f m (none) from --twist=gt\n", (t_init - t_gt).norm(),
               (t_none - t_gt).norm());
   EXPECT_GT((t_init - t_gt).norm(), 1e-3);
@@ -139,6 +141,28 @@ TEST(PdlvoTrack, GuessesFindTheMotionFromATurnedStart) {
   EXPECT_LT(guesses_error, 0.1);
   EXPECT_GT(alone_error, 0.3);
   EXPECT_NE(guesses.out.find("from guess " + guesses.json.at("guess")), std::string::npos) << guesses.out;
+}
+
+// --init_translation_scale starts the track shorter along the motion: with
+// one level and one iteration the estimate stays near where it started.
+TEST(PdlvoTrack, InitTranslationScaleStartsShorter) {
+  const TempDir& dir = Render().dir;
+  {
+    std::ofstream config(dir.File("one_step.yaml"));
+    config << "tracking: {max_levels: 1, iterations_per_solve: 1}\n";
+  }
+  const std::string args = "--keyframe=15 --frame=17 --init=gt --twist=gt --config=" + dir.File("one_step.yaml");
+  const RunResult from_truth = RunTrack(args);
+  const RunResult shorter = RunTrack(args + " --init_translation_scale=0.8");
+  ASSERT_FALSE(from_truth.json.empty()) << from_truth.err;
+  ASSERT_FALSE(shorter.json.empty()) << shorter.err;
+  const Eigen::Vector3d t_truth = TranslationOf(from_truth), t_shorter = TranslationOf(shorter);
+  std::printf("one step from the truth: %.4f m; from 0.8 of it: %.4f m\n", t_truth.norm(), t_shorter.norm());
+  EXPECT_GT(t_truth.norm(), 1.0);  // the car covers about 1.6 m in two frames
+  EXPECT_LT(t_shorter.norm(), t_truth.norm() - 0.02);
+  const RunResult bad = RunTrack("--keyframe=15 --frame=17 --init=gt --init_translation_scale=0");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.err.find("--init_translation_scale"), std::string::npos) << bad.err;
 }
 
 TEST(PdlvoTrack, BadTwistIsOneErrorLine) {
