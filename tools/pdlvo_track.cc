@@ -42,7 +42,7 @@ DEFINE_string(twist, "init",
 DEFINE_bool(guesses, false,
             "Try the odometry's initial guesses in its order, taking the initial guess as the last step's motion "
             "and the keyframe as the previous frame: the guess, the keyframe, the guess turned by 2 degrees "
-            "either way about each axis, half and twice the guess, the keyframe again. The first whose RMSE is "
+            "either way about each axis, half and twice the guess (exact repeats left out). The first whose RMSE is "
             "at most good_rmse (--config's, else 12) wins, else the lowest RMSE; --json's \"guess\" says which.");
 DEFINE_string(json, "", "Write the result as JSON to this file.");
 DEFINE_string(config, "",
