@@ -13,7 +13,6 @@
 # check free of ground truth. Each track uses the finest level alone, its
 # blocks chosen again after every solve (no coarse level's bias in the length).
 set -euo pipefail
-cd "$(dirname "$0")/.."
 [ $# -ge 4 ] || { sed -n 2,14p "$0"; exit 1; }
 seq="$1"; camera="$2"; reference="$3"; shifts="$4"; shift 4
 range=(10 66 4 2)
@@ -21,6 +20,8 @@ if [ $# -ge 4 ] && [ "$1" != "--" ]; then range=("$1" "$2" "$3" "$4"); shift 4; 
 [ "${1:-}" = "--" ] && shift
 [ -f "$seq/rig.yaml" ] || { echo "$seq: no rig.yaml (a pdlvo sequence is needed)" >&2; exit 1; }
 [ -f "$reference" ] || { echo "$reference: no such file" >&2; exit 1; }
+seq=$(realpath "$seq"); reference=$(realpath "$reference")
+cd "$(dirname "$0")/.."
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cat > "$work/finest.yaml" <<'YAML'
@@ -30,21 +31,30 @@ YAML
 results="$work/results.txt"
 for s in $shifts; do
   copy="$work/seq_$s"
+  [ -e "$copy" ] && continue  # a shift given twice
   mkdir "$copy"
   for f in "$seq"/*; do ln -s "$(realpath "$f")" "$copy/"; done
   rm -f "$copy/rig.yaml" "$copy/groundtruth.tum"
   ln -s "$(realpath "$reference")" "$copy/groundtruth.tum"
   python3 - "$seq/rig.yaml" "$copy/rig.yaml" "$camera" "$s" <<'PY'
-import re, sys
+# Written for rig.yaml as pdlvo and its converters write it (each camera a
+# block that starts with "- name:"); mask paths made absolute, since the copy
+# lives elsewhere.
+import os, re, sys
 source, target, camera, shift_ms = sys.argv[1], sys.argv[2], int(sys.argv[3]), float(sys.argv[4])
+folder = os.path.dirname(source)
 lines = open(source).read().split('\n')
+for i, l in enumerate(lines):
+    m = re.match(r'(\s*mask:\s*)"?([^"#]+?)"?\s*(#.*)?$', l)
+    if m and not os.path.isabs(m.group(2)):
+        lines[i] = '%s"%s"' % (m.group(1), os.path.normpath(os.path.join(folder, m.group(2))))
 starts = [i for i, l in enumerate(lines) if re.match(r'\s*- name:', l)]
 if not 0 <= camera < len(starts):
     sys.exit('%s: no camera %d (it has %d)' % (source, camera, len(starts)))
 end = starts[camera + 1] if camera + 1 < len(starts) else len(lines)
 block = range(starts[camera], end)
 found = [i for i in block if re.match(r'\s*time_offset_s:', lines[i])]
-offset = float(lines[found[0]].split(':', 1)[1]) if found else 0.0
+offset = float(lines[found[0]].split(':', 1)[1].split('#')[0]) if found else 0.0
 text = 'time_offset_s: %.9f' % (offset + shift_ms / 1000.0)
 if found:
     lines[found[0]] = re.sub(r'time_offset_s:.*', text, lines[found[0]])
@@ -54,7 +64,7 @@ else:  # no offset given: 0; written after the camera's name
 open(target, 'w').write('\n'.join(lines))
 PY
   ratio=$(bench/tracking_length.sh "$copy" "${range[@]}" -- --twist=gt --config="$work/finest.yaml" \
-          --cameras="$camera" "$@" | awk '/length ratio/ {sub(",", "", $7); print $7}')
+          --cameras="$camera" "$@" | awk '/length ratio/ {sub(",", "", $7); print $7}') || ratio=""
   echo "shift $s ms: median length ratio ${ratio:-none}"
   echo "$s ${ratio:-nan}" >> "$results"
 done

@@ -327,7 +327,11 @@ TrackingResult Tracker::TrackWithGuesses(const std::vector<ImagePyramid>& curren
   return best;
 }
 
-std::vector<Eigen::Isometry3d> TrackingGuesses(const Eigen::Isometry3d& prediction, double angle_rad) {
+namespace {
+
+// The prediction, zero motion and the prediction turned by +- angle_rad about
+// each axis.
+std::vector<Eigen::Isometry3d> AroundPrediction(const Eigen::Isometry3d& prediction, double angle_rad) {
   std::vector<Eigen::Isometry3d> guesses = {prediction, Eigen::Isometry3d::Identity()};
   for (int axis = 0; axis < 3; ++axis) {
     for (double sign : {1.0, -1.0}) {
@@ -339,14 +343,10 @@ std::vector<Eigen::Isometry3d> TrackingGuesses(const Eigen::Isometry3d& predicti
   return guesses;
 }
 
-std::vector<Eigen::Isometry3d> TrackingGuesses(const Eigen::Isometry3d& last, const Eigen::Isometry3d& step,
-                                               double angle_rad) {
-  std::vector<Eigen::Isometry3d> candidates = TrackingGuesses(step * last, angle_rad);
-  candidates.push_back(SE3Exp(0.5 * SE3Log(step)) * last);
-  candidates.push_back(step * step * last);
-  candidates.push_back(last);
-  // An exact repeat would only track again: after a keyframe `last` is the
-  // identity (the second guess), and at rest the step is too.
+// `candidates` in order without exact repeats, which would only track again:
+// a prediction of zero motion is the second guess, and after a keyframe the
+// previous frame is too (and before the first step is measured, the step).
+std::vector<Eigen::Isometry3d> WithoutRepeats(const std::vector<Eigen::Isometry3d>& candidates) {
   std::vector<Eigen::Isometry3d> guesses;
   for (const Eigen::Isometry3d& c : candidates) {
     const bool repeat = std::any_of(guesses.begin(), guesses.end(),
@@ -354,6 +354,21 @@ std::vector<Eigen::Isometry3d> TrackingGuesses(const Eigen::Isometry3d& last, co
     if (!repeat) guesses.push_back(c);
   }
   return guesses;
+}
+
+}  // namespace
+
+std::vector<Eigen::Isometry3d> TrackingGuesses(const Eigen::Isometry3d& prediction, double angle_rad) {
+  return WithoutRepeats(AroundPrediction(prediction, angle_rad));
+}
+
+std::vector<Eigen::Isometry3d> TrackingGuesses(const Eigen::Isometry3d& last, const Eigen::Isometry3d& step,
+                                               double angle_rad) {
+  std::vector<Eigen::Isometry3d> candidates = AroundPrediction(step * last, angle_rad);
+  candidates.push_back(SE3Exp(0.5 * SE3Log(step)) * last);
+  candidates.push_back(step * step * last);
+  candidates.push_back(last);
+  return WithoutRepeats(candidates);
 }
 
 }  // namespace pdlvo

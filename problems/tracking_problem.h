@@ -204,7 +204,8 @@ class Tracker {
 };
 
 // Initial guesses in DSO's spirit: the given motion prediction, zero motion,
-// and the prediction with small rotations about each axis (+- angle_rad).
+// and the prediction with small rotations about each axis (+- angle_rad);
+// exact repeats left out.
 std::vector<Eigen::Isometry3d> TrackingGuesses(const Eigen::Isometry3d& prediction, double angle_rad = 0.035);
 // The same around the constant-velocity prediction step * last (last: the
 // previous frame's T_cur_kf, step: its motion since the frame before), then,

@@ -1,6 +1,7 @@
 // Tracks one frame against a keyframe over all camera pairs.
 #include <gflags/gflags.h>
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <random>
@@ -29,7 +30,8 @@ DEFINE_double(perturb_trans_m, 0.0, "Perturb the initial guess by a random trans
 DEFINE_int32(seed, 1, "Seed of the perturbation.");
 DEFINE_double(init_translation_scale, 1.0,
               "Scale the initial guess's translation by this factor (after --init, before the perturbation): "
-              "0.98 starts 2% short along the motion, to see whether tracking finds the length.");
+              "0.98 starts 2% short along the motion, to see whether tracking finds the length. With --twist=init "
+              "the capture-time motion is scaled with it; --twist=gt keeps that motion the truth's.");
 DEFINE_bool(cross_view, true, "Use all keyframe-camera x current-camera pairs (false: same camera only).");
 DEFINE_string(cameras, "all", "Cameras to use: all, or a list such as 0,2.");
 DEFINE_string(loss, "huber", "Robust loss: huber, cauchy, tukey, soft_l1, arctan, trivial.");
@@ -43,7 +45,8 @@ DEFINE_bool(guesses, false,
             "Try the odometry's initial guesses in its order, taking the initial guess as the last step's motion "
             "and the keyframe as the previous frame: the guess, the keyframe, the guess turned by 2 degrees "
             "either way about each axis, half and twice the guess (exact repeats left out). The first whose RMSE is "
-            "at most good_rmse (--config's, else 12) wins, else the lowest RMSE; --json's \"guess\" says which.");
+            "at most good_rmse (--config's, else 12) wins, else the success with the lowest RMSE, else the last "
+            "failure; --json's \"guess\" gives its place in that list.");
 DEFINE_string(json, "", "Write the result as JSON to this file.");
 DEFINE_string(config, "",
               "Odometry config (YAML, as pdlvo_run --config; {} for the odometry's defaults): tracking takes its "
@@ -78,7 +81,7 @@ int main(int argc, char** argv) {
       "            [--init=identity|gt|constant_velocity] [--init_translation_scale=1]\n"
       "            [--perturb_rot_deg=X --perturb_trans_m=Y --seed=S] [--cross_view=true|false]\n"
       "            [--cameras=all|0,2,...] [--loss=huber --loss_scale=9] [--twist=init|gt|none] [--config=FILE]\n"
-      "            [--json=FILE]\n"
+      "            [--points=2000] [--guesses] [--json=FILE]\n"
       "Selects the keyframe's points with LiDAR depth, tracks frame J against keyframe I with photometric\n"
       "residuals between all camera pairs, prints T_cur_kf and, with ground truth, its error.",
       {__FILE__, pdlvo::tools::DatasetFlagsSource()});
@@ -120,7 +123,7 @@ int main(int argc, char** argv) {
     } else if (FLAGS_init != "identity") {
       throw pdlvo::InputError("--init must be identity, gt or constant_velocity, not '" + FLAGS_init + "'");
     }
-    if (!(FLAGS_init_translation_scale > 0.0))
+    if (!(FLAGS_init_translation_scale > 0.0) || !std::isfinite(FLAGS_init_translation_scale))
       throw pdlvo::InputError("--init_translation_scale must be positive, not " +
                               pdlvo::ExactNumberText(FLAGS_init_translation_scale));
     init.translation() *= FLAGS_init_translation_scale;

@@ -387,12 +387,15 @@ TEST(TrackingGuesses, ExactRepeatsAreLeftOut) {
   ASSERT_EQ(after_keyframe.size(), TrackingGuesses(step).size() + 2);
   EXPECT_TRUE(after_keyframe[1].isApprox(identity, 0.0));
   EXPECT_TRUE(after_keyframe.back().isApprox(step * step, 1e-12));
-  // At rest after a keyframe: the identity and its six turns, once each.
-  const std::vector<Eigen::Isometry3d> at_rest = TrackingGuesses(identity, identity);
-  ASSERT_EQ(at_rest.size(), 7u);
-  EXPECT_TRUE(at_rest[0].isApprox(identity, 0.0));
-  for (std::size_t g = 1; g < at_rest.size(); ++g)
-    EXPECT_NEAR(SO3Log(Eigen::Matrix3d(at_rest[g].linear())).norm(), 0.035, 1e-12) << g;
+  // The first frame after the first keyframe (no step measured yet): the
+  // identity and its six turns, once each; so too around a prediction of no motion.
+  for (const std::vector<Eigen::Isometry3d>& no_motion :
+       {TrackingGuesses(identity, identity), TrackingGuesses(identity)}) {
+    ASSERT_EQ(no_motion.size(), 7u);
+    EXPECT_TRUE(no_motion[0].isApprox(identity, 0.0));
+    for (std::size_t g = 1; g < no_motion.size(); ++g)
+      EXPECT_NEAR(SO3Log(Eigen::Matrix3d(no_motion[g].linear())).norm(), 0.035, 1e-12) << g;
+  }
 }
 
 // A turn in place of 12 degrees per frame at full size, tracked as if the

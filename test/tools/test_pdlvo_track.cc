@@ -122,25 +122,27 @@ TEST(PdlvoTrack, ReportsEveryPairsFigures) {
 }
 
 // A start turned 10 degrees off the truth leads the track into a wrong minimum
-// that still passes the verdict (measured: 0.71 m and 3.2 degrees off); with
-// --guesses one turned by the odometry's 2 degrees about an axis finds the
-// motion (5.6 cm off over the 1.6 m of two frames), and the JSON says which
-// guess won.
+// that still passes the verdict; with --guesses one of the guesses turned by
+// the odometry's 2 degrees about an axis (guesses 2-7) finds the motion over
+// the 1.6 m of two frames, and the JSON says which guess won.
 TEST(PdlvoTrack, GuessesFindTheMotionFromATurnedStart) {
   const std::string start = "--keyframe=15 --frame=17 --init=gt --perturb_rot_deg=10 --seed=1";
   const RunResult alone = RunTrack(start);
   const RunResult guesses = RunTrack(start + " --guesses");
+  ASSERT_FALSE(alone.json.empty()) << alone.err;
   ASSERT_EQ(guesses.exit_code, 0) << guesses.err;
   ASSERT_EQ(guesses.json.at("success"), "true");
-  const double alone_error = alone.json.empty() ? 1e9 : std::stod(alone.json.at("trans_err_m"));
+  const double alone_error = std::stod(alone.json.at("trans_err_m"));
   const double guesses_error = std::stod(guesses.json.at("trans_err_m"));
-  std::printf("10 degrees off: error %.4f m alone, %.4f m with guesses (guess %s)\n", alone_error, guesses_error,
-              guesses.json.at("guess").c_str());
-  EXPECT_EQ(alone.json.at("guess"), "0");
-  EXPECT_NE(guesses.json.at("guess"), "0");
-  EXPECT_LT(guesses_error, 0.1);
+  const int guess = std::stoi(guesses.json.at("guess"));
+  std::printf("10 degrees off: error %.4f m alone, %.4f m with guesses (guess %d)\n", alone_error, guesses_error,
+              guess);
+  EXPECT_EQ(alone.json.at("success"), "true");  // the wrong minimum passes
   EXPECT_GT(alone_error, 0.3);
-  EXPECT_NE(guesses.out.find("from guess " + guesses.json.at("guess")), std::string::npos) << guesses.out;
+  EXPECT_GE(guess, 2);
+  EXPECT_LE(guess, 7);
+  EXPECT_LT(guesses_error, 0.1);
+  EXPECT_NE(guesses.out.find("from guess " + std::to_string(guess)), std::string::npos) << guesses.out;
 }
 
 // --init_translation_scale starts the track shorter along the motion: with
