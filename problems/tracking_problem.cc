@@ -82,7 +82,8 @@ std::vector<PhotometricBlock<N>> SelectCandidates(
 // intensity units: with `weighted` (the level's pattern pixels carry gradient
 // weights) each residual is divided by its weight; otherwise the weights are 1.
 // Compiled with every call inlined into it (flatten): it samples every block
-// of the level once more, and the calls cost a tenth of its time.
+// of the level once more, and the sampling's calls would not be inlined
+// otherwise (docs/measurements.md).
 template <int N>
 __attribute__((flatten)) void Summarise(const std::vector<PhotometricBlock<N>>& blocks,
                                         const std::vector<std::vector<std::optional<HostSample<N>>>>& hosts, int level,

@@ -1,7 +1,6 @@
 // Runs the built pdlvo_eval binary as a user would.
 #include <gtest/gtest.h>
 
-
 #include <cmath>
 #include <cstdlib>
 #include <fstream>

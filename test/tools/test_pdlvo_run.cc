@@ -4,7 +4,6 @@
 #include <opencv2/imgproc.hpp>
 #include <pcl/io/pcd_io.h>
 
-
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
