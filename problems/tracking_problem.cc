@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <memory>
 
 #include "factors/loss_factory.h"
@@ -269,9 +270,12 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
       stats.solver_other_ms += solve_ms - evaluate_ms - linear_ms;
       solved = std::move(blocks);
     }
-    if (!solved.empty())
+    if (level > 0 && !options_.coarse_level_statistics) {
+      stats.rmse = std::numeric_limits<double>::quiet_NaN();
+    } else if (!solved.empty()) {
       Summarise(solved, hosts, level, GradientWeightAt(level) > 0.0, PoseFromArray(x.data()), n, options_.loss_scale,
                 &stats, &result);
+    }
     stats.time_ms = ElapsedMs(level_start);
     result.iterations += stats.iterations;
     result.levels.push_back(stats);

@@ -100,12 +100,17 @@ struct TrackingOptions {
   // same cost, gradient and steps, without Ceres' work per residual row.
   // false: one Ceres block per observation, the loss applied by Ceres.
   bool square_root_batch = true;
+  // The coarse levels' RMSE (TrackingLevelStats::rmse), which nothing
+  // decides on: computing it samples each coarse block once more, 4% of a
+  // track. Without it the coarse levels' rmse is NaN; the finest level's
+  // figures, which the verdict needs, are always computed.
+  bool coarse_level_statistics = false;
 };
 
 struct TrackingLevelStats {
   int level = 0;
   int residuals = 0;
-  double rmse = 0.0;
+  double rmse = 0.0;  // NaN at a coarse level without TrackingOptions::coarse_level_statistics
   int iterations = 0;
   double time_ms = 0.0;
   // Where time_ms goes, summed over the level's selections: choosing the

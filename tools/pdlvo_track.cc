@@ -101,6 +101,7 @@ int main(int argc, char** argv) {
       return !with_config || !gflags::GetCommandLineFlagInfoOrDie(flag).is_default;
     };
     pdlvo::TrackingOptions options = with_config ? config.tracking : pdlvo::TrackingOptions();
+    options.coarse_level_statistics = true;  // printed per level below
     if (applies("cross_view")) options.cross_view = FLAGS_cross_view;
     if (applies("loss")) options.loss = FLAGS_loss;
     if (applies("loss_scale")) options.loss_scale = FLAGS_loss_scale;

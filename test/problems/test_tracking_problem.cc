@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "io/sequence.h"
@@ -290,6 +291,39 @@ TEST(TrackingProblem, LevelTimesSplitIntoTheirPhases) {
     // which a busy machine moves (a ratio asserted here failed under load):
     // the benchmark reports it.
     EXPECT_LE(phases, l.time_ms + 1e-6) << "level " << l.level;
+  }
+}
+
+// The coarse levels' RMSE is computed only when asked; asking changes
+// nothing else of the track.
+TEST(TrackingProblem, CoarseLevelStatisticsOnlyReport) {
+  const Sequence& seq = Campus();
+  TrackingOptions options;
+  Tracker plain(seq.reader->rig(), options);
+  options.coarse_level_statistics = true;
+  Tracker reporting(seq.reader->rig(), options);
+  plain.SetKeyframe(seq.pyramids[2], seq.points[2]);
+  reporting.SetKeyframe(seq.pyramids[2], seq.points[2]);
+  const TrackingResult a = plain.Track(seq.pyramids[3], Eigen::Isometry3d::Identity());
+  const TrackingResult b = reporting.Track(seq.pyramids[3], Eigen::Isometry3d::Identity());
+  ASSERT_TRUE(a.success) << a.failure;
+  ASSERT_TRUE(b.success) << b.failure;
+  EXPECT_EQ(a.T_cur_kf.matrix(), b.T_cur_kf.matrix());
+  EXPECT_EQ(a.rmse, b.rmse);
+  EXPECT_EQ(a.inlier_fraction, b.inlier_fraction);
+  EXPECT_EQ(a.explained_variance, b.explained_variance);
+  ASSERT_EQ(a.levels.size(), b.levels.size());
+  ASSERT_GT(a.levels.size(), 1u);
+  for (std::size_t k = 0; k < a.levels.size(); ++k) {
+    EXPECT_EQ(a.levels[k].residuals, b.levels[k].residuals);
+    EXPECT_EQ(a.levels[k].iterations, b.levels[k].iterations);
+    if (a.levels[k].level == 0) {
+      EXPECT_EQ(a.levels[k].rmse, b.levels[k].rmse);
+    } else {
+      EXPECT_TRUE(std::isnan(a.levels[k].rmse)) << "level " << a.levels[k].level;
+      EXPECT_GT(b.levels[k].rmse, 0.0) << "level " << b.levels[k].level;
+      EXPECT_LT(b.levels[k].rmse, options.max_rmse) << "level " << b.levels[k].level;
+    }
   }
 }
 
