@@ -12,9 +12,7 @@
 #include "dataset_flags.h"
 #include "factors/loss_factory.h"
 #include "geometry/trajectory.h"
-#include "lidar/lidar_deskew.h"
-#include "odometry/frontend/lidar_projection.h"
-#include "odometry/frontend/point_selector.h"
+#include "odometry/frame_pair_tracking.h"
 #include "odometry/odometry_config.h"
 #include "problems/tracking_problem.h"
 #include "tool_common.h"
@@ -138,42 +136,24 @@ int main(int argc, char** argv) {
     }
     const pdlvo::Frame keyframe = reader.ReadFrame(FLAGS_keyframe);
     const pdlvo::Frame frame = reader.ReadFrame(FLAGS_frame);
-    pdlvo::Vector6d twist_keyframe = pdlvo::Vector6d::Zero(), twist_frame = pdlvo::Vector6d::Zero();
+    pdlvo::FramePairMotion motion;
+    motion.capture_times = FLAGS_twist != "none";
     if (FLAGS_twist == "init") {
       // init = T_cur_kf: the body moved by init^-1 between the two frames.
-      twist_keyframe = twist_frame = pdlvo::TwistBetween({keyframe.timestamp, Eigen::Isometry3d::Identity()},
-                                                  {frame.timestamp, init.inverse()});
+      motion.twist_keyframe = motion.twist_frame = pdlvo::TwistBetween(
+          {keyframe.timestamp, Eigen::Isometry3d::Identity()}, {frame.timestamp, init.inverse()});
     } else if (FLAGS_twist == "gt") {
-      twist_keyframe = GroundTruthTwist(reader, FLAGS_keyframe);
-      twist_frame = GroundTruthTwist(reader, FLAGS_frame);
+      motion.twist_keyframe = GroundTruthTwist(reader, FLAGS_keyframe);
+      motion.twist_frame = GroundTruthTwist(reader, FLAGS_frame);
     }
-    // As the odometry does: each body estimated at the middle of the cameras'
-    // capture times (docs/design.md, "Estimation time"), the keyframe's scan
-    // deskewed to it and projected into each camera at its capture time.
-    const double estimation_time = FLAGS_twist == "none" ? 0.0 : pdlvo::CaptureMidpoint(rig);
-    const pdlvo::Rig rig_estimated = pdlvo::WithTimeOffsetsFrom(rig, estimation_time);
-    const Eigen::Isometry3d T_estimated_frame_keyframe = pdlvo::EstimatedToFrameTime(estimation_time, twist_keyframe);
-    const Eigen::Isometry3d T_estimated_frame_current = pdlvo::EstimatedToFrameTime(estimation_time, twist_frame);
-    const pdlvo::LidarScan scan =
-        pdlvo::DeskewScan(keyframe.scan, pdlvo::LidarTwist(rig, twist_keyframe), estimation_time);
-    pdlvo::SelectionOptions selection = with_config ? config.selection : pdlvo::SelectionOptions();
-    if (applies("points")) selection.target_total = FLAGS_points;
-    const pdlvo::ProjectionOptions projection = with_config ? config.projection : pdlvo::ProjectionOptions();
-    const pdlvo::PyramidOptions pyramid = with_config ? config.pyramid : pdlvo::PyramidOptions();
-    const auto points = pdlvo::SelectPoints(
-        keyframe.images, rig_estimated,
-        pdlvo::ProjectScan(scan, rig_estimated, pdlvo::CaptureExtrinsics(rig_estimated, twist_keyframe), projection),
-        selection);
-    pdlvo::Tracker tracker(rig_estimated, options);
-    tracker.SetKeyframe(pdlvo::BuildPyramids(keyframe.images, pyramid), points, twist_keyframe);
-    const auto current = pdlvo::BuildPyramids(frame.images, pyramid);
-    const Eigen::Isometry3d init_estimated = T_estimated_frame_current * init * T_estimated_frame_keyframe.inverse();
-    pdlvo::TrackingResult r =
-        FLAGS_guesses
-            ? tracker.TrackWithGuesses(current, pdlvo::TrackingGuesses(Eigen::Isometry3d::Identity(), init_estimated),
-                                       config.good_rmse, twist_frame)
-            : tracker.Track(current, init_estimated, twist_frame);
-    r.T_cur_kf = T_estimated_frame_current.inverse() * r.T_cur_kf * T_estimated_frame_keyframe;  // frame times
+    pdlvo::OdometryOptions pair_options = config;
+    pair_options.tracking = options;
+    pair_options.selection = with_config ? config.selection : pdlvo::SelectionOptions();
+    if (applies("points")) pair_options.selection.target_total = FLAGS_points;
+    pair_options.projection = with_config ? config.projection : pdlvo::ProjectionOptions();
+    pair_options.pyramid = with_config ? config.pyramid : pdlvo::PyramidOptions();
+    const pdlvo::TrackingResult r =
+        pdlvo::TrackFramePair(rig, keyframe, frame, motion, init, pair_options, FLAGS_guesses);
 
     const Eigen::Vector3d t = r.T_cur_kf.translation();
     const Eigen::Quaterniond q(r.T_cur_kf.linear());

@@ -8,6 +8,7 @@ add_library(pdlvo_odometry
   odometry.cc
   odometry_config.cc
   frame_read_ahead.cc
+  frame_pair_tracking.cc
   run_session.cc
   keyframe_map.cc
   trajectory_evaluation.cc
