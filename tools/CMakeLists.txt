@@ -32,3 +32,6 @@ target_compile_definitions(pdlvo_run PRIVATE PDLVO_DATA_DIR="${PDLVO_DATA_DIR}")
 
 add_executable(pdlvo_lidar_odometry pdlvo_lidar_odometry.cc)
 target_link_libraries(pdlvo_lidar_odometry PRIVATE pdlvo_dataset_flags pdlvo_lidar_reference pdlvo_odometry)
+
+add_executable(pdlvo_time_offsets pdlvo_time_offsets.cc)
+target_link_libraries(pdlvo_time_offsets PRIVATE pdlvo_dataset_flags pdlvo_odometry)

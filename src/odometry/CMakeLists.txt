@@ -9,6 +9,7 @@ add_library(pdlvo_odometry
   odometry_config.cc
   frame_read_ahead.cc
   frame_pair_tracking.cc
+  time_offset_search.cc
   run_session.cc
   keyframe_map.cc
   trajectory_evaluation.cc

@@ -11,3 +11,4 @@ pdlvo_add_gtest(test_car_speed SOURCES test_car_speed.cc LIBS pdlvo_odometry pdl
 pdlvo_add_gtest(test_run_session SOURCES test_run_session.cc LIBS pdlvo_odometry pdlvo_synthetic)
 pdlvo_add_gtest(test_footprint_depth SOURCES test_footprint_depth.cc LIBS pdlvo_odometry)
 pdlvo_add_gtest(test_depth_evaluation SOURCES test_depth_evaluation.cc LIBS pdlvo_odometry)
+pdlvo_add_gtest(test_time_offset_search SOURCES test_time_offset_search.cc LIBS pdlvo_odometry)

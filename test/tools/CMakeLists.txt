@@ -10,3 +10,5 @@ pdlvo_add_gtest(test_pdlvo_track SOURCES test_pdlvo_track.cc LIBS pdlvo_syntheti
 add_dependencies(test_pdlvo_track pdlvo_track)
 pdlvo_add_gtest(test_pdlvo_ba SOURCES test_pdlvo_ba.cc LIBS pdlvo_synthetic)
 add_dependencies(test_pdlvo_ba pdlvo_ba)
+pdlvo_add_gtest(test_pdlvo_time_offsets SOURCES test_pdlvo_time_offsets.cc LIBS pdlvo_synthetic)
+add_dependencies(test_pdlvo_time_offsets pdlvo_time_offsets)

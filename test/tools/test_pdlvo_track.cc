@@ -12,11 +12,10 @@
 #include <sstream>
 #include <string>
 
-#include "synthetic/scenario.h"
-#include "synthetic/synthesizer.h"
 #include "testing/flat_json.h"
 #include "testing/read_text.h"
 #include "testing/run_tool.h"
+#include "testing/staggered_car_speed.h"
 #include "testing/temp_dir.h"
 
 namespace pdlvo {
@@ -25,27 +24,7 @@ namespace {
 using testing::ReadText;
 using testing::TempDir;
 
-// car_speed at half size, cameras triggered 10-90 ms before the frame time,
-// without motion blur; at frames 16-17 the car runs at about 8 m/s, and the
-// latest trigger is 0.7 m from the frame's pose.
-struct StaggeredCarSpeed {
-  StaggeredCarSpeed() {
-    synthetic::Scenario scenario = synthetic::ReadScenarioYaml(PDLVO_DATA_DIR "/scenarios/car_speed.yaml");
-    scenario.blur_samples = 1;
-    const double offsets_s[] = {-0.01, -0.03, -0.05, -0.07, -0.09};
-    for (int c = 0; c < 5; ++c) scenario.rig.cameras.at(c).time_offset_s = offsets_s[c];
-    synthetic::SynthesisOptions options;
-    options.frames = 18;
-    options.scale = 0.5;
-    synthetic::SynthesizeSequence(scenario, dir.File("seq"), options);
-  }
-  TempDir dir;
-};
-
-const StaggeredCarSpeed& Render() {
-  static const StaggeredCarSpeed rendered;
-  return rendered;
-}
+const testing::StaggeredCarSpeed& Render() { return testing::StaggeredCarSpeedRender(); }
 
 struct RunResult : testing::ToolRun {
   std::string json_text;
