@@ -2,6 +2,7 @@
 // its images and estimates the offset that fits them.
 #include <gflags/gflags.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -25,17 +26,21 @@ DEFINE_int32(first, 0, "First keyframe position of the frame pairs.");
 DEFINE_int32(last, -1, "Last keyframe position (-1: as far as the sequence goes).");
 DEFINE_int32(step, 1, "Keyframe positions step by this.");
 DEFINE_int32(gap, 2, "Each pair tracks the frame this many positions after its keyframe.");
-DEFINE_string(shifts_ms, "-30,-20,-10,0,10,20,30",
+DEFINE_string(shifts_ms, "-40,-30,-20,-10,0,10,20,30,40",
               "Shifts of each camera's offset tried, in ms, increasing, at least three (0 is the rig as given).");
 DEFINE_string(cameras, "all", "Cameras to check, one at a time: all, or a list such as 0,4.");
 DEFINE_string(config, "", "Odometry config (YAML, as pdlvo_run --config): its tracking, selection, projection and "
                           "pyramid sections.");
 DEFINE_string(json, "", "Write the curves and estimates as JSON to this file.");
+DEFINE_int32(passes, 3,
+             "Searches. After each, only the camera whose RMSE falls most (relative to its RMSE at shift 0, and "
+             "on the same side of 0 in both halves of the pairs) is moved to its estimate, or to the end of the "
+             "shifts where its lowest lies: a camera timed far off "
+             "pulls the whole rig's track and with it the other cameras' curves, so the next search starts "
+             "without the clearest error. The search settles when that camera would move by at most half a step.");
 DEFINE_string(out_rig, "",
-              "Write the rig with the estimated offsets: a camera's estimate replaces its offset where the given one "
-              "lies more than twice the estimate's spread (its standard deviation over resamplings of the pairs) "
-              "away; the others, and those whose lowest RMSE is at an end of the shifts, keep theirs. Mask paths "
-              "are written absolute.");
+              "Write the rig with the offsets the passes mended (mask paths absolute). Compare the odometry with "
+              "both rigs before keeping one: an estimate whose two halves of the pairs disagree is weak.");
 
 namespace {
 
@@ -45,23 +50,75 @@ std::string Milliseconds(double seconds) {
   return text;
 }
 
+// Prints one camera's row (its offset, the RMSE per shift, the estimates)
+// and returns it as JSON.
+pdlvo::JsonObjectWriter Report(const pdlvo::RigCamera& camera, const pdlvo::OffsetCurve& curve) {
+  std::printf("%-24s %9s", (std::to_string(curve.camera) + " " + camera.name).c_str(),
+              Milliseconds(camera.time_offset_s).c_str());
+  for (double r : curve.rmse) std::printf(" %7.3f", r);
+  const auto text_of = [](const std::optional<double>& shift) {
+    return shift ? Milliseconds(*shift) : std::string("-");
+  };
+  std::printf("   %s (%s, %s) -> %s\n", text_of(curve.best_shift_s).c_str(), text_of(curve.first_half_shift_s).c_str(),
+              text_of(curve.second_half_shift_s).c_str(),
+              curve.best_shift_s ? Milliseconds(camera.time_offset_s + *curve.best_shift_s).c_str()
+                                 : "lowest at an end of the shifts: widen them");
+  pdlvo::JsonObjectWriter json;
+  json.AddInteger("camera", curve.camera);
+  json.AddString("name", camera.name);
+  json.AddNumber("time_offset_s", camera.time_offset_s);
+  const auto numbers = [](const auto& values) {
+    std::string text = "[";
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      const double value = values[i];
+      text += (i == 0 ? "" : ", ") + (std::isfinite(value) ? pdlvo::ExactNumberText(value) : std::string("null"));
+    }
+    return text + "]";
+  };
+  const auto nested = [&numbers](const auto& rows) {
+    std::string text = "[";
+    for (std::size_t i = 0; i < rows.size(); ++i) text += (i == 0 ? "" : ", ") + numbers(rows[i]);
+    return text + "]";
+  };
+  json.AddRaw("rmse", numbers(curve.rmse));
+  json.AddRaw("first_half_rmse", numbers(curve.first_half_rmse));
+  json.AddRaw("second_half_rmse", numbers(curve.second_half_rmse));
+  json.AddRaw("blocks", numbers(curve.blocks));
+  json.AddRaw("pairs_tracked", numbers(curve.pairs_tracked));
+  json.AddRaw("pair_rmse", nested(curve.pair_rmse));  // [shift][pair], null where the pair did not track
+  json.AddRaw("pair_blocks", nested(curve.pair_blocks));
+  const auto add_shift = [&json](const std::string& key, const std::optional<double>& shift) {
+    if (shift) {
+      json.AddNumber(key, *shift);
+    } else {
+      json.AddRaw(key, "null");
+    }
+  };
+  add_shift("best_shift_s", curve.best_shift_s);
+  add_shift("first_half_shift_s", curve.first_half_shift_s);
+  add_shift("second_half_shift_s", curve.second_half_shift_s);
+  if (curve.best_shift_s) json.AddNumber("estimated_time_offset_s", camera.time_offset_s + *curve.best_shift_s);
+  return json;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   pdlvo::tools::ParseFlags(
       &argc, &argv,
       "pdlvo_time_offsets --sequence=DIR [--format=...] [--reference=FILE.tum] [--first=0 --last=-1 --step=1\n"
-      "                   --gap=2] [--shifts_ms=-30,-20,...,30] [--cameras=all|0,4,...] [--config=FILE]\n"
-      "                   [--json=FILE] [--out_rig=rig.yaml]\n"
+      "                   --gap=2] [--shifts_ms=-40,-30,...,40] [--cameras=all|0,4,...] [--config=FILE]\n"
+      "                   [--passes=3] [--json=FILE] [--out_rig=rig.yaml]\n"
       "For each camera and each shift of its time_offset_s, tracks the frame pairs (k, k + gap) with the whole\n"
       "rig from the reference motion and pools the RMSE of that camera's own blocks (keyframe and current image\n"
       "from it); a camera timed wrongly is placed where the rig was at another time, and its residuals grow.\n"
       "Prints each camera's RMSE per shift and the offset where a parabola through the lowest three has its\n"
-      "minimum.",
+      "minimum; mends the camera whose RMSE falls most and searches again (--passes).",
       {__FILE__, pdlvo::tools::DatasetFlagsSource()});
   return pdlvo::tools::RunTool("pdlvo_time_offsets", [] {
     if (FLAGS_sequence.empty()) throw pdlvo::InputError("--sequence is required (see --help)");
     if (FLAGS_step < 1 || FLAGS_gap < 1) throw pdlvo::InputError("--step and --gap must be at least 1");
+    if (FLAGS_passes < 1) throw pdlvo::InputError("--passes must be at least 1");
     const std::unique_ptr<pdlvo::Dataset> dataset = pdlvo::tools::OpenDatasetFromFlags(FLAGS_sequence);
     pdlvo::tools::ReportDataset(*dataset, "pdlvo_time_offsets");
     const pdlvo::Rig& rig = dataset->rig();
@@ -70,6 +127,8 @@ int main(int argc, char** argv) {
     if (!FLAGS_config.empty()) options.odometry = pdlvo::ReadOdometryConfig(FLAGS_config);
     options.shifts_s.clear();
     for (double ms : pdlvo::tools::ParseDoubleList(FLAGS_shifts_ms, "shifts_ms")) options.shifts_s.push_back(ms / 1e3);
+    if (std::find(options.shifts_s.begin(), options.shifts_s.end(), 0.0) == options.shifts_s.end())
+      throw pdlvo::InputError("--shifts_ms must include 0 (the rig as given)");
     if (FLAGS_cameras != "all") options.cameras = pdlvo::tools::ParseIntList(FLAGS_cameras, "cameras");
     for (int c : options.cameras)
       if (c < 0 || c >= rig.num_cameras())
@@ -93,87 +152,74 @@ int main(int argc, char** argv) {
                               ") has reference poses for both frames and their neighbours");
     std::fprintf(stderr, "pdlvo_time_offsets: %zu frame pairs, %zu shifts\n", pairs.size(), options.shifts_s.size());
 
-    const std::vector<pdlvo::OffsetCurve> curves =
-        pdlvo::SearchTimeOffsets(*dataset, pairs, options, [](int done, int total) {
-          std::fprintf(stderr, "\rpair %d / %d", done, total);
-          if (done == total) std::fprintf(stderr, "\n");
-        });
-
-    std::printf("same-camera RMSE per shift of the camera's offset (ms):\n%-24s %9s", "camera", "offset");
-    for (double s : options.shifts_s) std::printf(" %7s", Milliseconds(s).c_str());
-    std::printf("   best shift +- spread -> offset\n");
-    pdlvo::Rig corrected = rig;
-    std::vector<pdlvo::JsonObjectWriter> json_cameras;
-    for (const pdlvo::OffsetCurve& curve : curves) {
-      const pdlvo::RigCamera& camera = rig.cameras[curve.camera];
-      std::printf("%-24s %9s", (std::to_string(curve.camera) + " " + camera.name).c_str(),
-                  Milliseconds(camera.time_offset_s).c_str());
-      for (double r : curve.rmse) std::printf(" %7.3f", r);
-      pdlvo::JsonObjectWriter json;
-      json.AddInteger("camera", curve.camera);
-      json.AddString("name", camera.name);
-      json.AddNumber("time_offset_s", camera.time_offset_s);
-      std::string rmse = "[", blocks = "[", tracked = "[";
-      for (std::size_t s = 0; s < curve.rmse.size(); ++s) {
-        const std::string comma = s == 0 ? "" : ", ";
-        rmse += comma + (std::isfinite(curve.rmse[s]) ? pdlvo::ExactNumberText(curve.rmse[s]) : "null");
-        blocks += comma + std::to_string(curve.blocks[s]);
-        tracked += comma + std::to_string(curve.pairs_tracked[s]);
-      }
-      json.AddRaw("rmse", rmse + "]");
-      // Per shift, per pair: the camera's RMSE (null: not tracked) and blocks.
-      std::string pair_rmse = "[", pair_blocks = "[";
-      for (std::size_t s = 0; s < curve.pair_rmse.size(); ++s) {
-        pair_rmse += s == 0 ? "[" : ", [";
-        pair_blocks += s == 0 ? "[" : ", [";
-        for (std::size_t p = 0; p < curve.pair_rmse[s].size(); ++p) {
-          const std::string comma = p == 0 ? "" : ", ";
-          const double value = curve.pair_rmse[s][p];
-          pair_rmse += comma + (std::isfinite(value) ? pdlvo::ExactNumberText(value) : "null");
-          pair_blocks += comma + std::to_string(curve.pair_blocks[s][p]);
+    double smallest_step = INFINITY;
+    for (std::size_t s = 1; s < options.shifts_s.size(); ++s)
+      smallest_step = std::min(smallest_step, options.shifts_s[s] - options.shifts_s[s - 1]);
+    pdlvo::Rig current = rig;
+    std::vector<pdlvo::JsonObjectWriter> json_passes;
+    bool settled = false;
+    for (int pass = 1; pass <= FLAGS_passes && !settled; ++pass) {
+      const std::vector<pdlvo::OffsetCurve> curves =
+          pdlvo::SearchTimeOffsets(*dataset, current, pairs, options, [pass](int done, int total) {
+            std::fprintf(stderr, "\rpass %d: pair %d / %d", pass, done, total);
+            if (done == total) std::fprintf(stderr, "\n");
+          });
+      std::printf("pass %d, same-camera RMSE per shift of the camera's offset (ms):\n%-24s %9s", pass, "camera",
+                  "offset");
+      for (double s : options.shifts_s) std::printf(" %7s", Milliseconds(s).c_str());
+      std::printf("   best shift (first, second half of the pairs) -> offset\n");
+      pdlvo::JsonObjectWriter json_pass;
+      std::vector<pdlvo::JsonObjectWriter> json_cameras;
+      for (const pdlvo::OffsetCurve& curve : curves) json_cameras.push_back(Report(current.cameras[curve.camera], curve));
+      json_pass.AddObjectArray("cameras", json_cameras);
+      const std::optional<pdlvo::CameraToMend> mend = pdlvo::MostImproved(curves);
+      settled = !mend || std::abs(mend->shift_s) <= 0.5 * smallest_step;
+      if (mend) {
+        const int c = curves[mend->curve].camera;
+        std::printf("pass %d: camera %d's RMSE falls most, by %.1f%% at a shift of %s ms", pass, c, 100.0 * mend->fall,
+                    Milliseconds(mend->shift_s).c_str());
+        json_pass.AddInteger("camera_to_mend", c);
+        json_pass.AddNumber("shift_s", mend->shift_s);
+        json_pass.AddNumber("fall", mend->fall);
+        if (!settled) {
+          current.cameras[c].time_offset_s += mend->shift_s;
+          std::printf(": its offset is now %s ms\n", Milliseconds(current.cameras[c].time_offset_s).c_str());
+        } else {
+          std::printf(", within half a step: settled\n");
         }
-        pair_rmse += "]";
-        pair_blocks += "]";
-      }
-      json.AddRaw("pair_rmse", pair_rmse + "]");
-      json.AddRaw("pair_blocks", pair_blocks + "]");
-      json.AddRaw("blocks", blocks + "]");
-      json.AddRaw("pairs_tracked", tracked + "]");
-      if (curve.best_shift_s) {
-        const double shift = *curve.best_shift_s, spread = curve.best_shift_stddev_s.value_or(INFINITY);
-        const double offset = camera.time_offset_s + shift;
-        // The estimate replaces the given offset only where the given one lies
-        // outside its spread over the pairs.
-        const bool clear = std::abs(shift) > 2.0 * spread;
-        if (clear) corrected.cameras[curve.camera].time_offset_s = offset;
-        std::printf("   %s +- %.1f -> %s%s\n", Milliseconds(shift).c_str(), 1e3 * spread, Milliseconds(offset).c_str(),
-                    clear ? "" : " (within twice its spread: kept)");
-        json.AddNumber("best_shift_s", shift);
-        json.AddNumber("best_shift_stddev_s", spread);
-        json.AddNumber("estimated_time_offset_s", offset);
-        json.AddBool("changed", clear);
       } else {
-        std::printf("   lowest at an end of the shifts: widen them\n");
-        json.AddRaw("best_shift_s", "null");
-        json.AddBool("changed", false);
+        std::printf("pass %d: no camera's RMSE falls below its RMSE at shift 0 in both halves of the pairs: "
+                    "settled\n", pass);
       }
-      json_cameras.push_back(json);
+      json_passes.push_back(json_pass);
     }
+    if (!settled)
+      std::printf("not settled after %d passes: search again from the rig --out_rig writes (--passes)\n",
+                  FLAGS_passes);
+    std::printf("%-24s %9s %9s\n", "camera", "given", "estimated");
+    for (int c = 0; c < rig.num_cameras(); ++c)
+      std::printf("%-24s %9s %9s\n", (std::to_string(c) + " " + rig.cameras[c].name).c_str(),
+                  Milliseconds(rig.cameras[c].time_offset_s).c_str(),
+                  Milliseconds(current.cameras[c].time_offset_s).c_str());
     if (!FLAGS_json.empty()) {
       pdlvo::JsonObjectWriter json;
       json.AddInteger("pairs", static_cast<int64_t>(pairs.size()));
-      std::string shifts = "[";
+      std::string shifts = "[", offsets = "[";
       for (std::size_t s = 0; s < options.shifts_s.size(); ++s)
         shifts += (s == 0 ? "" : ", ") + pdlvo::ExactNumberText(options.shifts_s[s]);
+      for (int c = 0; c < current.num_cameras(); ++c)
+        offsets += (c == 0 ? "" : ", ") + pdlvo::ExactNumberText(current.cameras[c].time_offset_s);
       json.AddRaw("shifts_s", shifts + "]");
-      json.AddObjectArray("cameras", json_cameras);
+      json.AddObjectArray("passes", json_passes);
+      json.AddBool("settled", settled);
+      json.AddRaw("estimated_time_offsets_s", offsets + "]");
       json.WriteFile(FLAGS_json);
     }
     if (!FLAGS_out_rig.empty()) {
-      for (pdlvo::RigCamera& camera : corrected.cameras)
+      for (pdlvo::RigCamera& camera : current.cameras)
         if (!camera.mask_file.empty() && std::filesystem::path(camera.mask_file).is_relative())
           camera.mask_file = std::filesystem::absolute(std::filesystem::path(dataset->dir()) / camera.mask_file);
-      pdlvo::WriteRigYaml(corrected, FLAGS_out_rig);
+      pdlvo::WriteRigYaml(current, FLAGS_out_rig);
       std::printf("wrote %s\n", FLAGS_out_rig.c_str());
     }
     return 0;

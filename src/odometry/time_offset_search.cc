@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <random>
 #include <string>
 
 #include "common/errors.h"
@@ -36,24 +35,12 @@ std::vector<double> PooledRmse(const OffsetCurve& curve, const std::vector<int>&
   return rmse;
 }
 
-std::optional<double> BootstrapStddev(const OffsetCurve& curve) {
-  const int pairs = static_cast<int>(curve.pair_rmse.empty() ? 0 : curve.pair_rmse[0].size());
-  std::mt19937 rng(1);
-  std::uniform_int_distribution<int> pick(0, pairs - 1);
-  double sum = 0.0, sum_sq = 0.0;
-  int found = 0;
-  std::vector<int> chosen(pairs);
-  for (int r = 0; r < kBootstrapResamples; ++r) {
-    for (int& p : chosen) p = pick(rng);
-    const std::optional<double> shift = ParabolaMinimum(curve.shifts_s, PooledRmse(curve, chosen));
-    if (!shift) continue;
-    sum += *shift;
-    sum_sq += *shift * *shift;
-    ++found;
-  }
-  if (found < 2) return std::nullopt;
-  const double mean = sum / found;
-  return std::sqrt(std::max(0.0, (sum_sq - found * mean * mean) / (found - 1)));
+// The index of the lowest finite value, the first on ties; -1 if none.
+int LowestIndex(const std::vector<double>& values) {
+  int lowest = -1;
+  for (int i = 0; i < static_cast<int>(values.size()); ++i)
+    if (std::isfinite(values[i]) && (lowest < 0 || values[i] < values[lowest])) lowest = i;
+  return lowest;
 }
 
 }  // namespace
@@ -95,9 +82,7 @@ std::vector<std::optional<StampedPose>> PosesAtFrames(const Trajectory& trajecto
 
 std::optional<double> ParabolaMinimum(const std::vector<double>& x, const std::vector<double>& y) {
   if (x.size() != y.size()) throw InputError("ParabolaMinimum: x and y differ in length");
-  int lowest = -1;
-  for (int i = 0; i < static_cast<int>(y.size()); ++i)
-    if (std::isfinite(y[i]) && (lowest < 0 || y[i] < y[lowest])) lowest = i;
+  const int lowest = LowestIndex(y);
   if (lowest <= 0 || lowest + 1 >= static_cast<int>(y.size())) return std::nullopt;
   const double x0 = x[lowest - 1], x1 = x[lowest], x2 = x[lowest + 1];
   const double y0 = y[lowest - 1], y1 = y[lowest], y2 = y[lowest + 1];
@@ -110,6 +95,29 @@ std::optional<double> ParabolaMinimum(const std::vector<double>& x, const std::v
   return x1 - 0.5 * ((x1 - x0) * a - (x1 - x2) * b) / denominator;
 }
 
+std::optional<CameraToMend> MostImproved(const std::vector<OffsetCurve>& curves) {
+  std::optional<CameraToMend> best;
+  for (std::size_t c = 0; c < curves.size(); ++c) {
+    const OffsetCurve& curve = curves[c];
+    const auto zero = std::find(curve.shifts_s.begin(), curve.shifts_s.end(), 0.0);
+    const int lowest = LowestIndex(curve.rmse);
+    if (zero == curve.shifts_s.end() || lowest < 0) continue;
+    const double at_zero = curve.rmse[zero - curve.shifts_s.begin()];
+    if (!std::isfinite(at_zero) || !(curve.rmse[lowest] < at_zero)) continue;
+    // The side of shift 0 where a curve's lowest lies: -1, 0 (at 0 or none), +1.
+    const auto side = [&curve](const std::vector<double>& rmse) {
+      const int i = LowestIndex(rmse);
+      return i < 0 ? 0 : (curve.shifts_s[i] > 0.0) - (curve.shifts_s[i] < 0.0);
+    };
+    const int whole = side(curve.rmse);
+    if (side(curve.first_half_rmse) != whole || side(curve.second_half_rmse) != whole) continue;
+    const double fall = (at_zero - curve.rmse[lowest]) / at_zero;
+    if (!best || fall > best->fall)
+      best = CameraToMend{c, curve.best_shift_s ? *curve.best_shift_s : curve.shifts_s[lowest], fall};
+  }
+  return best;
+}
+
 Rig WithTimeOffsetShifted(const Rig& rig, int camera, double shift_s) {
   if (camera < 0 || camera >= rig.num_cameras())
     throw InputError("no camera " + std::to_string(camera) + " in the rig");
@@ -118,10 +126,13 @@ Rig WithTimeOffsetShifted(const Rig& rig, int camera, double shift_s) {
   return shifted;
 }
 
-std::vector<OffsetCurve> SearchTimeOffsets(const Dataset& dataset, const std::vector<ReferencePair>& pairs,
+std::vector<OffsetCurve> SearchTimeOffsets(const Dataset& dataset, const Rig& rig,
+                                           const std::vector<ReferencePair>& pairs,
                                            const TimeOffsetSearchOptions& options,
                                            const std::function<void(int, int)>& progress) {
-  const Rig& rig = dataset.rig();
+  if (rig.num_cameras() != dataset.rig().num_cameras())
+    throw InputError("the rig has " + std::to_string(rig.num_cameras()) + " cameras, the dataset " +
+                     std::to_string(dataset.rig().num_cameras()));
   std::vector<int> cameras = options.cameras;
   if (cameras.empty())
     for (int c = 0; c < rig.num_cameras(); ++c) cameras.push_back(c);
@@ -165,12 +176,18 @@ std::vector<OffsetCurve> SearchTimeOffsets(const Dataset& dataset, const std::ve
     }
     if (progress) progress(static_cast<int>(p) + 1, static_cast<int>(pairs.size()));
   }
-  std::vector<int> every_pair(pairs.size());
-  for (std::size_t p = 0; p < pairs.size(); ++p) every_pair[p] = static_cast<int>(p);
+  std::vector<int> first_half, second_half;
+  for (std::size_t p = 0; p < pairs.size(); ++p)
+    (2 * p < pairs.size() ? first_half : second_half).push_back(static_cast<int>(p));
+  std::vector<int> every_pair = first_half;
+  every_pair.insert(every_pair.end(), second_half.begin(), second_half.end());
   for (OffsetCurve& curve : curves) {
     curve.rmse = PooledRmse(curve, every_pair);
     curve.best_shift_s = ParabolaMinimum(curve.shifts_s, curve.rmse);
-    if (curve.best_shift_s) curve.best_shift_stddev_s = BootstrapStddev(curve);
+    curve.first_half_rmse = PooledRmse(curve, first_half);
+    curve.second_half_rmse = PooledRmse(curve, second_half);
+    curve.first_half_shift_s = ParabolaMinimum(curve.shifts_s, curve.first_half_rmse);
+    curve.second_half_shift_s = ParabolaMinimum(curve.shifts_s, curve.second_half_rmse);
   }
   return curves;
 }

@@ -8,9 +8,9 @@
 // tracked with the whole rig from a reference motion (the ground truth, or
 // the odometry's own trajectory), and the RMSE of the camera's same-camera
 // blocks is pooled over the pairs; a parabola through the lowest shift and its
-// two neighbours gives the estimate. Same-camera blocks only: on PandaSet the
-// cross-view blocks of correctly timed cameras were lowest at the ends of
-// +-30 ms (docs/measurements.md, "Capture-time offsets from the images").
+// two neighbours gives the estimate. Same-camera blocks only: the cross-view
+// blocks of a real rig mislead (docs/measurements.md, "Capture-time offsets
+// from the images").
 #include <Eigen/Geometry>
 
 #include <functional>
@@ -47,7 +47,7 @@ std::vector<std::optional<StampedPose>> PosesAtFrames(const Trajectory& trajecto
                                                       const std::vector<FrameStamp>& stamps, double max_diff_s);
 
 struct TimeOffsetSearchOptions {
-  std::vector<double> shifts_s = {-0.03, -0.02, -0.01, 0.0, 0.01, 0.02, 0.03};  // added to each offset
+  std::vector<double> shifts_s = {-0.04, -0.03, -0.02, -0.01, 0.0, 0.01, 0.02, 0.03, 0.04};  // added to each offset
   std::vector<int> cameras;  // the cameras searched, one at a time; empty = all
   OdometryOptions odometry;  // its tracking, selection, projection and pyramid
 };
@@ -64,21 +64,24 @@ struct OffsetCurve {
   // (NaN and 0 where that pair did not track or the camera had no block).
   std::vector<std::vector<double>> pair_rmse;
   std::vector<std::vector<int>> pair_blocks;
-  // The shift that fits the images best (ParabolaMinimum); none when the
-  // lowest RMSE is at an end of the shifts.
+  // The shift that fits the images best (ParabolaMinimum of rmse); none
+  // when the lowest RMSE is at an end of the shifts.
   std::optional<double> best_shift_s;
-  // Its spread over the pairs: the standard deviation of the estimate over
-  // resamplings of the pairs with replacement (kBootstrapResamples, a fixed
-  // seed), among the resamplings whose lowest RMSE is not at an end. Pairs
-  // that share frames are not independent, so it is a lower bound.
-  std::optional<double> best_shift_stddev_s;
+  // The same from the first and from the second half of the pairs (in
+  // their order: two stretches of the recording), which tells how well the
+  // estimate holds along it; resampling the pairs would not show a timing,
+  // or an effect of it, that changes along the recording.
+  std::optional<double> first_half_shift_s;
+  std::optional<double> second_half_shift_s;
+  std::vector<double> first_half_rmse;  // per shift, pooled over each half
+  std::vector<double> second_half_rmse;
 };
 
-constexpr int kBootstrapResamples = 200;
-
-// One curve per searched camera, in the order of options.cameras.
+// One curve per searched camera, in the order of options.cameras, with the
+// shifts applied to `rig` (the dataset's frames, any rig of its cameras).
 // `progress(done, total)` after each pair, if given.
-std::vector<OffsetCurve> SearchTimeOffsets(const Dataset& dataset, const std::vector<ReferencePair>& pairs,
+std::vector<OffsetCurve> SearchTimeOffsets(const Dataset& dataset, const Rig& rig,
+                                           const std::vector<ReferencePair>& pairs,
                                            const TimeOffsetSearchOptions& options,
                                            const std::function<void(int, int)>& progress = {});
 
@@ -87,7 +90,24 @@ std::vector<OffsetCurve> SearchTimeOffsets(const Dataset& dataset, const std::ve
 // a neighbour is not finite.
 std::optional<double> ParabolaMinimum(const std::vector<double>& x, const std::vector<double>& y);
 
+// The curve whose RMSE falls most from shift 0 to its lowest shift,
+// relative to its RMSE at shift 0, and that lowest shift (its estimate, or
+// the end of the shifts where the lowest lies there): the camera to mend
+// first. A camera timed far off pulls the whole rig's track and with it the
+// other cameras' curves, so only the clearest error is taken before the next
+// search. Only curves whose two halves of the pairs also have their lowest
+// on the same side of shift 0 count: a fall that one stretch of the
+// recording does not show is noise. nullopt when no curve counts or shift 0
+// was not tried.
+struct CameraToMend {
+  std::size_t curve = 0;
+  double shift_s = 0.0;
+  double fall = 0.0;  // (rmse at 0 - lowest) / rmse at 0
+};
+std::optional<CameraToMend> MostImproved(const std::vector<OffsetCurve>& curves);
+
 // The rig with camera `camera`'s time_offset_s moved by shift_s.
 Rig WithTimeOffsetShifted(const Rig& rig, int camera, double shift_s);
+
 
 }  // namespace pdlvo

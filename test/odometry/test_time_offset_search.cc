@@ -90,6 +90,47 @@ TEST(ReferencePairs, GivesTheRelativeMotionAndTwistsAndSkipsMissingPoses) {
   EXPECT_THROW(ReferencePairs(reference, 0, 7, 0, 2), InputError);
 }
 
+OffsetCurve Curve(int camera, std::vector<double> rmse) {
+  OffsetCurve curve;
+  curve.camera = camera;
+  curve.shifts_s = {-0.02, -0.01, 0.0, 0.01, 0.02};
+  curve.rmse = std::move(rmse);
+  curve.best_shift_s = ParabolaMinimum(curve.shifts_s, curve.rmse);
+  curve.first_half_rmse = curve.second_half_rmse = curve.rmse;  // both stretches agree
+  return curve;
+}
+
+TEST(MostImproved, TakesTheCameraWhoseRmseFallsMost) {
+  // Camera 3 falls 10% to an interior minimum, camera 5 20% to an end.
+  const std::vector<OffsetCurve> curves = {Curve(3, {12.0, 9.0, 10.0, 11.0, 12.0}),
+                                           Curve(5, {8.0, 9.0, 10.0, 11.0, 12.0}),
+                                           Curve(6, {11.0, 10.5, 10.0, 10.5, 11.0})};
+  const std::optional<CameraToMend> mend = MostImproved(curves);
+  ASSERT_TRUE(mend.has_value());
+  EXPECT_EQ(mend->curve, 1u);
+  EXPECT_DOUBLE_EQ(mend->shift_s, -0.02);  // the end where its lowest lies
+  EXPECT_DOUBLE_EQ(mend->fall, 0.2);
+  const std::optional<CameraToMend> interior = MostImproved({curves[0], curves[2]});
+  ASSERT_TRUE(interior.has_value());
+  EXPECT_EQ(interior->curve, 0u);
+  EXPECT_DOUBLE_EQ(interior->shift_s, *curves[0].best_shift_s);
+  EXPECT_NEAR(interior->fall, 0.1, 1e-12);
+  // Lowest at shift 0 everywhere, or no shift 0: nothing to mend.
+  EXPECT_FALSE(MostImproved({curves[2]}).has_value());
+  OffsetCurve without_zero = curves[0];
+  without_zero.shifts_s = {-0.03, -0.02, -0.01, 0.01, 0.02};
+  EXPECT_FALSE(MostImproved({without_zero}).has_value());
+  // A fall one half of the pairs does not show is left alone.
+  OffsetCurve one_half = curves[1];
+  one_half.second_half_rmse = {12.0, 11.0, 10.0, 11.0, 12.0};
+  const std::optional<CameraToMend> other = MostImproved({curves[0], one_half});
+  ASSERT_TRUE(other.has_value());
+  EXPECT_EQ(other->curve, 0u);
+  one_half.first_half_rmse = {12.0, 11.0, 10.0, 9.0, 12.0};  // lowest on the other side
+  one_half.second_half_rmse = one_half.rmse;
+  EXPECT_EQ(MostImproved({curves[0], one_half})->curve, 0u);
+}
+
 TEST(WithTimeOffsetShifted, MovesOnlyThatCamera) {
   Rig rig;
   rig.cameras.resize(3);

@@ -45,23 +45,28 @@ testing::ToolRun RunOffsets(const std::string& args) {
   return testing::RunTool(dir, PDLVO_BIN_DIR "/pdlvo_time_offsets", "--sequence=" + dir.File("seq") + " " + args);
 }
 
-TEST(PdlvoTimeOffsets, FindsTheLateCameraAndKeepsTheOther) {
+TEST(PdlvoTimeOffsets, MendsTheLateCameraAndSettles) {
   const TempDir& dir = Late().dir;
   std::filesystem::remove(dir.File("out_rig.yaml"));
-  const testing::ToolRun r = RunOffsets("--cameras=1,2 --shifts_ms=-45,-30,-15,0,15 --first=2 --last=14 --step=2 --gap=2 "
-                                 "--json=" + dir.File("offsets.json") + " --out_rig=" + dir.File("out_rig.yaml"));
+  const testing::ToolRun r =
+      RunOffsets("--cameras=1,2 --shifts_ms=-45,-30,-15,0,15 --first=2 --last=14 --step=2 --gap=2 --passes=2 "
+                 "--json=" + dir.File("offsets.json") + " --out_rig=" + dir.File("out_rig.yaml"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("same-camera RMSE per shift"), std::string::npos) << r.out;
+  // Pass 1 mends camera 1, whose RMSE falls most; in pass 2 no camera would
+  // move by more than half a step.
+  EXPECT_NE(r.out.find("pass 1: camera 1's RMSE falls most"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("settled"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("not settled"), std::string::npos) << r.out;
   const Rig corrected = ReadRigYaml(dir.File("out_rig.yaml"));
   ASSERT_EQ(corrected.num_cameras(), 5);
-  // Camera 1 back at its true offset (measured: 1 ms off), camera 2 at its
-  // own within its spread; the cameras not searched as the rig gives them.
+  // Camera 1 back at its true offset (measured: 1 ms off); the others, camera
+  // 2 searched too, as the rig gives them.
   EXPECT_NEAR(corrected.cameras[1].time_offset_s, kStaggeredOffsetsS[1], 0.006) << r.out;
-  EXPECT_NEAR(corrected.cameras[2].time_offset_s, kStaggeredOffsetsS[2], 0.006) << r.out;
-  for (int c : {0, 3, 4}) EXPECT_DOUBLE_EQ(corrected.cameras[c].time_offset_s, kStaggeredOffsetsS[c]);
+  for (int c : {0, 2, 3, 4}) EXPECT_DOUBLE_EQ(corrected.cameras[c].time_offset_s, kStaggeredOffsetsS[c]) << r.out;
   const std::string json = testing::ReadText(dir.File("offsets.json"));
   EXPECT_NE(json.find("\"pairs\": 7"), std::string::npos) << json;
-  EXPECT_NE(json.find("\"changed\": true"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"camera_to_mend\": 1"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"settled\": true"), std::string::npos) << json;
 }
 
 TEST(PdlvoTimeOffsets, BadInputIsOneLineError) {
@@ -78,6 +83,8 @@ TEST(PdlvoTimeOffsets, BadInputIsOneLineError) {
   EXPECT_NE(error_of(RunOffsets("--shifts_ms=0,10")).find("at least three shifts"), std::string::npos);
   EXPECT_NE(error_of(RunOffsets("--shifts_ms=0,-10,10")).find("must increase"), std::string::npos);
   EXPECT_NE(error_of(RunOffsets("--step=0")).find("at least 1"), std::string::npos);
+  EXPECT_NE(error_of(RunOffsets("--passes=0")).find("at least 1"), std::string::npos);
+  EXPECT_NE(error_of(RunOffsets("--shifts_ms=-10,10,20")).find("must include 0"), std::string::npos);
   // A reference with no pose near any frame's time.
   dir.Write("far.tum", "1000.0 0 0 0 0 0 0 1\n1000.1 1 0 0 0 0 0 1\n");
   EXPECT_NE(error_of(RunOffsets("--reference=" + dir.File("far.tum"))).find("has reference poses"), std::string::npos);
