@@ -32,12 +32,12 @@ DEFINE_string(cameras, "all", "Cameras to check, one at a time: all, or a list s
 DEFINE_string(config, "", "Odometry config (YAML, as pdlvo_run --config): its tracking, selection, projection and "
                           "pyramid sections.");
 DEFINE_string(json, "", "Write the curves and estimates as JSON to this file.");
-DEFINE_int32(passes, 3,
+DEFINE_int32(passes, 1,
              "Searches. After each, only the camera whose RMSE falls most (relative to its RMSE at shift 0, and "
              "on the same side of 0 in both halves of the pairs) is moved to its estimate, or to the end of the "
-             "shifts where its lowest lies: a camera timed far off "
-             "pulls the whole rig's track and with it the other cameras' curves, so the next search starts "
-             "without the clearest error. The search settles when that camera would move by at most half a step.");
+             "shifts where its lowest lies: a camera timed far off pulls the whole rig's track and with it the "
+             "other cameras' curves, so a next search starts without the clearest error. The search settles when "
+             "that camera would move by at most half a step.");
 DEFINE_string(out_rig, "",
               "Write the rig with the offsets the passes mended (mask paths absolute). Compare the odometry with "
               "both rigs before keeping one: an estimate whose two halves of the pairs disagree is weak.");
@@ -108,12 +108,12 @@ int main(int argc, char** argv) {
       &argc, &argv,
       "pdlvo_time_offsets --sequence=DIR [--format=...] [--reference=FILE.tum] [--first=0 --last=-1 --step=1\n"
       "                   --gap=2] [--shifts_ms=-40,-30,...,40] [--cameras=all|0,4,...] [--config=FILE]\n"
-      "                   [--passes=3] [--json=FILE] [--out_rig=rig.yaml]\n"
+      "                   [--passes=1] [--json=FILE] [--out_rig=rig.yaml]\n"
       "For each camera and each shift of its time_offset_s, tracks the frame pairs (k, k + gap) with the whole\n"
       "rig from the reference motion and pools the RMSE of that camera's own blocks (keyframe and current image\n"
       "from it); a camera timed wrongly is placed where the rig was at another time, and its residuals grow.\n"
       "Prints each camera's RMSE per shift and the offset where a parabola through the lowest three has its\n"
-      "minimum; mends the camera whose RMSE falls most and searches again (--passes).",
+      "minimum; mends the camera whose RMSE falls most (--passes: search again after it).",
       {__FILE__, pdlvo::tools::DatasetFlagsSource()});
   return pdlvo::tools::RunTool("pdlvo_time_offsets", [] {
     if (FLAGS_sequence.empty()) throw pdlvo::InputError("--sequence is required (see --help)");
@@ -194,7 +194,8 @@ int main(int argc, char** argv) {
       json_passes.push_back(json_pass);
     }
     if (!settled)
-      std::printf("not settled after %d passes: search again from the rig --out_rig writes (--passes)\n",
+      std::printf("after %d pass(es) a camera was mended: search again from the rig --out_rig writes, or with more "
+                  "--passes, to see whether another stands out\n",
                   FLAGS_passes);
     std::printf("%-24s %9s %9s\n", "camera", "given", "estimated");
     for (int c = 0; c < rig.num_cameras(); ++c)

@@ -56,7 +56,7 @@ TEST(PdlvoTimeOffsets, MendsTheLateCameraAndSettles) {
   // move by more than half a step.
   EXPECT_NE(r.out.find("pass 1: camera 1's RMSE falls most"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("settled"), std::string::npos) << r.out;
-  EXPECT_EQ(r.out.find("not settled"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("a camera was mended: search again"), std::string::npos) << r.out;
   const Rig corrected = ReadRigYaml(dir.File("out_rig.yaml"));
   ASSERT_EQ(corrected.num_cameras(), 5);
   // Camera 1 back at its true offset (measured: 1 ms off); the others, camera
