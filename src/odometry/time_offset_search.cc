@@ -18,8 +18,8 @@ std::optional<Vector6d> TwistAt(const std::vector<std::optional<StampedPose>>& r
   return TwistBetween(*reference[before], *reference[after]);
 }
 
-// The RMSE per shift pooled over the pairs `chosen` (indices, repeats
-// allowed): sqrt(sum rmse^2 x blocks / sum blocks), NaN without blocks.
+// The RMSE per shift pooled over the pairs `chosen` (indices):
+// sqrt(sum rmse^2 x blocks / sum blocks), NaN without blocks.
 std::vector<double> PooledRmse(const OffsetCurve& curve, const std::vector<int>& chosen) {
   std::vector<double> rmse(curve.shifts_s.size(), std::numeric_limits<double>::quiet_NaN());
   for (std::size_t s = 0; s < rmse.size(); ++s) {
