@@ -204,6 +204,11 @@ TrackingResult Tracker::TrackImpl(const std::vector<ImagePyramid>& current, cons
   const auto start = std::chrono::steady_clock::now();
   const int n = rig_.num_cameras();
   TrackingResult result;
+  // The finest level's Summarise fills these; a track that stops before it
+  // keeps them n x n and empty.
+  result.pair_residuals = Eigen::MatrixXi::Zero(n, n);
+  result.pair_rmse = Eigen::MatrixXd::Zero(n, n);
+  result.pair_inlier_fraction = Eigen::MatrixXd::Zero(n, n);
   std::vector<Brightness> brightness = brightness_;
   Eigen::Matrix<double, 7, 1> x = PoseToVector(initial);
   const std::unique_ptr<ceres::LossFunction> loss = MakeLoss(options_.loss, options_.loss_scale, N);

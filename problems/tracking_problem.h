@@ -101,9 +101,9 @@ struct TrackingOptions {
   // false: one Ceres block per observation, the loss applied by Ceres.
   bool square_root_batch = true;
   // The coarse levels' RMSE (TrackingLevelStats::rmse), which nothing
-  // decides on: computing it samples each coarse block once more, 4% of a
-  // track. Without it the coarse levels' rmse is NaN; the finest level's
-  // figures, which the verdict needs, are always computed.
+  // decides on: computing it samples every coarse block once more. Without
+  // it the coarse levels' rmse is NaN; the finest level's figures, which the
+  // verdict needs, are always computed.
   bool coarse_level_statistics = false;
 };
 

@@ -62,7 +62,8 @@ pdlvo::JsonObjectWriter Report(const pdlvo::RigCamera& camera, const pdlvo::Offs
   std::printf("   %s (%s, %s) -> %s\n", text_of(curve.best_shift_s).c_str(), text_of(curve.first_half_shift_s).c_str(),
               text_of(curve.second_half_shift_s).c_str(),
               curve.best_shift_s ? Milliseconds(camera.time_offset_s + *curve.best_shift_s).c_str()
-                                 : "lowest at an end of the shifts: widen them");
+                                 : "no estimate: the lowest at an end of the shifts (widen them) or beside one without "
+                                   "an RMSE");
   pdlvo::JsonObjectWriter json;
   json.AddInteger("camera", curve.camera);
   json.AddString("name", camera.name);
@@ -112,8 +113,8 @@ int main(int argc, char** argv) {
       "For each camera and each shift of its time_offset_s, tracks the frame pairs (k, k + gap) with the whole\n"
       "rig from the reference motion and pools the RMSE of that camera's own blocks (keyframe and current image\n"
       "from it); a camera timed wrongly is placed where the rig was at another time, and its residuals grow.\n"
-      "Prints each camera's RMSE per shift and the offset where a parabola through the lowest three has its\n"
-      "minimum; mends the camera whose RMSE falls most (--passes: search again after it).",
+      "Prints each camera's RMSE per shift and the offset where a parabola through the lowest RMSE and its\n"
+      "two neighbours has its minimum; mends the camera whose RMSE falls most (--passes: search again after it).",
       {__FILE__, pdlvo::tools::DatasetFlagsSource()});
   return pdlvo::tools::RunTool("pdlvo_time_offsets", [] {
     if (FLAGS_sequence.empty()) throw pdlvo::InputError("--sequence is required (see --help)");
@@ -130,10 +131,14 @@ int main(int argc, char** argv) {
     if (std::find(options.shifts_s.begin(), options.shifts_s.end(), 0.0) == options.shifts_s.end())
       throw pdlvo::InputError("--shifts_ms must include 0 (the rig as given)");
     if (FLAGS_cameras != "all") options.cameras = pdlvo::tools::ParseIntList(FLAGS_cameras, "cameras");
-    for (int c : options.cameras)
+    for (std::size_t i = 0; i < options.cameras.size(); ++i) {
+      const int c = options.cameras[i];
       if (c < 0 || c >= rig.num_cameras())
         throw pdlvo::InputError("--cameras: " + std::to_string(c) + " is not a camera of the rig (0.." +
                                 std::to_string(rig.num_cameras() - 1) + ")");
+      if (std::find(options.cameras.begin(), options.cameras.begin() + i, c) != options.cameras.begin() + i)
+        throw pdlvo::InputError("--cameras: " + std::to_string(c) + " is given twice");
+    }
 
     pdlvo::Trajectory reference;
     if (!FLAGS_reference.empty()) {

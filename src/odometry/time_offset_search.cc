@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <iterator>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "common/errors.h"
@@ -18,20 +21,24 @@ std::optional<Vector6d> TwistAt(const std::vector<std::optional<StampedPose>>& r
   return TwistBetween(*reference[before], *reference[after]);
 }
 
-// The RMSE per shift pooled over the pairs `chosen` (indices):
-// sqrt(sum rmse^2 x blocks / sum blocks), NaN without blocks.
+// The RMSE per shift pooled over those of the pairs `chosen` (indices) that
+// tracked at every shift, so that each shift is judged on the same pairs:
+// sqrt(sum rmse^2 x blocks / sum blocks), NaN without such a pair.
 std::vector<double> PooledRmse(const OffsetCurve& curve, const std::vector<int>& chosen) {
-  std::vector<double> rmse(curve.shifts_s.size(), std::numeric_limits<double>::quiet_NaN());
-  for (std::size_t s = 0; s < rmse.size(); ++s) {
-    double squares = 0.0;
-    long blocks = 0;
-    for (int p : chosen) {
-      if (curve.pair_blocks[s][p] == 0) continue;
-      squares += curve.pair_rmse[s][p] * curve.pair_rmse[s][p] * curve.pair_blocks[s][p];
-      blocks += curve.pair_blocks[s][p];
+  const std::size_t shifts = curve.shifts_s.size();
+  std::vector<double> squares(shifts, 0.0), blocks(shifts, 0.0);
+  for (int p : chosen) {
+    bool everywhere = true;
+    for (std::size_t s = 0; s < shifts; ++s) everywhere = everywhere && curve.pair_blocks[s][p] > 0;
+    if (!everywhere) continue;
+    for (std::size_t s = 0; s < shifts; ++s) {
+      squares[s] += curve.pair_rmse[s][p] * curve.pair_rmse[s][p] * curve.pair_blocks[s][p];
+      blocks[s] += curve.pair_blocks[s][p];
     }
-    if (blocks > 0) rmse[s] = std::sqrt(squares / blocks);
   }
+  std::vector<double> rmse(shifts, std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t s = 0; s < shifts; ++s)
+    if (blocks[s] > 0) rmse[s] = std::sqrt(squares[s] / blocks[s]);
   return rmse;
 }
 
@@ -87,12 +94,11 @@ std::optional<double> ParabolaMinimum(const std::vector<double>& x, const std::v
   const double x0 = x[lowest - 1], x1 = x[lowest], x2 = x[lowest + 1];
   const double y0 = y[lowest - 1], y1 = y[lowest], y2 = y[lowest + 1];
   if (!std::isfinite(y0) || !std::isfinite(y2)) return std::nullopt;
-  // Vertex of the interpolating parabola; y1 is lowest, so it lies in [x0, x2]
-  // (the denominator is zero only for three equal values: the middle then).
+  // Vertex of the interpolating parabola. y1 is the first of the lowest, so
+  // y0 > y1 <= y2: a <= 0 < b, the denominator is negative and the vertex
+  // lies in [x0, x2].
   const double a = (x1 - x0) * (y1 - y2), b = (x1 - x2) * (y1 - y0);
-  const double denominator = a - b;
-  if (denominator == 0.0) return x1;
-  return x1 - 0.5 * ((x1 - x0) * a - (x1 - x2) * b) / denominator;
+  return x1 - 0.5 * ((x1 - x0) * a - (x1 - x2) * b) / (a - b);
 }
 
 std::optional<CameraToMend> MostImproved(const std::vector<OffsetCurve>& curves) {
@@ -166,8 +172,9 @@ std::vector<OffsetCurve> SearchTimeOffsets(const Dataset& dataset, const Rig& ri
         const double shift = options.shifts_s[s];
         if (shift == 0.0 && !unshifted) unshifted = track(rig);
         const TrackingResult result = shift == 0.0 ? *unshifted : track(WithTimeOffsetShifted(rig, camera, shift));
+        if (!result.success) continue;
         const int blocks = result.pair_residuals(camera, camera);
-        if (!result.success || blocks == 0) continue;
+        if (blocks == 0) continue;
         curves[c].pair_rmse[s][p] = result.pair_rmse(camera, camera);
         curves[c].pair_blocks[s][p] = blocks;
         curves[c].blocks[s] += blocks;
@@ -176,11 +183,11 @@ std::vector<OffsetCurve> SearchTimeOffsets(const Dataset& dataset, const Rig& ri
     }
     if (progress) progress(static_cast<int>(p) + 1, static_cast<int>(pairs.size()));
   }
-  std::vector<int> first_half, second_half;
-  for (std::size_t p = 0; p < pairs.size(); ++p)
+  std::vector<int> every_pair, first_half, second_half;
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    every_pair.push_back(static_cast<int>(p));
     (2 * p < pairs.size() ? first_half : second_half).push_back(static_cast<int>(p));
-  std::vector<int> every_pair = first_half;
-  every_pair.insert(every_pair.end(), second_half.begin(), second_half.end());
+  }
   for (OffsetCurve& curve : curves) {
     curve.rmse = PooledRmse(curve, every_pair);
     curve.best_shift_s = ParabolaMinimum(curve.shifts_s, curve.rmse);

@@ -56,7 +56,8 @@ struct OffsetCurve {
   int camera = 0;
   std::vector<double> shifts_s;
   // Per shift: the camera's same-camera RMSE pooled over the pairs that
-  // tracked (NaN if none did), its blocks summed over them, those pairs.
+  // tracked at every shift (NaN if none did); its blocks and the pairs that
+  // tracked at that shift.
   std::vector<double> rmse;
   std::vector<int> blocks;
   std::vector<int> pairs_tracked;
@@ -65,12 +66,12 @@ struct OffsetCurve {
   std::vector<std::vector<double>> pair_rmse;
   std::vector<std::vector<int>> pair_blocks;
   // The shift that fits the images best (ParabolaMinimum of rmse); none
-  // when the lowest RMSE is at an end of the shifts.
+  // when the lowest RMSE is at an end of the shifts or beside a shift
+  // without one.
   std::optional<double> best_shift_s;
   // The same from the first and from the second half of the pairs (in
   // their order: two stretches of the recording), which tells how well the
-  // estimate holds along it; resampling the pairs would not show a timing,
-  // or an effect of it, that changes along the recording.
+  // estimate holds along it.
   std::optional<double> first_half_shift_s;
   std::optional<double> second_half_shift_s;
   std::vector<double> first_half_rmse;  // per shift, pooled over each half
@@ -85,9 +86,9 @@ std::vector<OffsetCurve> SearchTimeOffsets(const Dataset& dataset, const Rig& ri
                                            const TimeOffsetSearchOptions& options,
                                            const std::function<void(int, int)>& progress = {});
 
-// The vertex of the parabola through the lowest finite y (not at either end)
-// and its two neighbours, x increasing; nullopt if the lowest is at an end or
-// a neighbour is not finite.
+// The vertex of the parabola through the lowest finite y (the first on
+// ties; not at either end) and its two neighbours, x increasing; nullopt if
+// the lowest is at an end or a neighbour is not finite.
 std::optional<double> ParabolaMinimum(const std::vector<double>& x, const std::vector<double>& y);
 
 // The curve whose RMSE falls most from shift 0 to its lowest shift,
@@ -108,6 +109,5 @@ std::optional<CameraToMend> MostImproved(const std::vector<OffsetCurve>& curves)
 
 // The rig with camera `camera`'s time_offset_s moved by shift_s.
 Rig WithTimeOffsetShifted(const Rig& rig, int camera, double shift_s);
-
 
 }  // namespace pdlvo

@@ -38,10 +38,10 @@ TEST(ParabolaMinimum, NoneWhenTheLowestIsAtAnEndOrANeighbourIsMissing) {
   EXPECT_THROW(ParabolaMinimum({-1, 0}, {1.0, 2.0, 3.0}), InputError);
 }
 
-TEST(ParabolaMinimum, TiedLowestValuesGiveTheirMiddle) {
+TEST(ParabolaMinimum, TiedLowestValuesGiveAVertexBetweenTheFirstTwo) {
   const std::optional<double> flat = ParabolaMinimum({-1, 0, 1, 2}, {5.0, 1.0, 1.0, 1.0});
   ASSERT_TRUE(flat.has_value());
-  EXPECT_DOUBLE_EQ(*flat, 0.5);  // between the first two of the lowest
+  EXPECT_DOUBLE_EQ(*flat, 0.5);  // the first of the lowest and its neighbour, tied
   const std::optional<double> level = ParabolaMinimum({-2, -1, 0, 1}, {3.0, 1.0, 1.0, 1.0});
   ASSERT_TRUE(level.has_value());
   EXPECT_DOUBLE_EQ(*level, -0.5);
@@ -73,7 +73,7 @@ TEST(ReferencePairs, GivesTheRelativeMotionAndTwistsAndSkipsMissingPoses) {
   reference[5].reset();
   const std::vector<ReferencePair> pairs = ReferencePairs(reference, 0, 7, 1, 2);
   // k + 2 < 8 and neither k, k + 2 nor the poses before them missing:
-  // k = 0, 1, 2 (k = 3, 4 need pose 5 or its neighbour 5 for the twist of 6).
+  // k = 0, 1, 2 (k = 3 and 5 need pose 5, k = 4 needs it for frame 6's twist).
   std::vector<int> keyframes;
   for (const ReferencePair& p : pairs) keyframes.push_back(p.keyframe);
   EXPECT_EQ(keyframes, (std::vector<int>{0, 1, 2}));

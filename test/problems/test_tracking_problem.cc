@@ -327,6 +327,25 @@ TEST(TrackingProblem, CoarseLevelStatisticsOnlyReport) {
   }
 }
 
+// A track that stops before the finest level (too few blocks) still gives
+// n x n pair figures, all empty, whatever the coarse levels computed.
+TEST(TrackingProblem, ATrackStoppedEarlyKeepsSquareEmptyPairFigures) {
+  const Sequence& seq = Campus();
+  TrackingOptions options;
+  options.min_residuals = 1000000;
+  Tracker tracker(seq.reader->rig(), options);
+  tracker.SetKeyframe(seq.pyramids[2], seq.points[2]);
+  const TrackingResult r = tracker.Track(seq.pyramids[3], Eigen::Isometry3d::Identity());
+  EXPECT_FALSE(r.success);
+  EXPECT_NE(r.failure.find("too few residuals"), std::string::npos) << r.failure;
+  const int n = seq.reader->rig().num_cameras();
+  ASSERT_EQ(r.pair_residuals.rows(), n);
+  ASSERT_EQ(r.pair_residuals.cols(), n);
+  EXPECT_EQ(r.pair_residuals.sum(), 0);
+  EXPECT_EQ(r.pair_rmse.rows(), n);
+  EXPECT_EQ(r.pair_inlier_fraction.cols(), n);
+}
+
 TEST(TrackingProblem, EveryLossWorks) {
   const Sequence& seq = Campus();
   const Eigen::Isometry3d truth = seq.GroundTruth(2, 3);

@@ -59,8 +59,8 @@ TEST(PdlvoTimeOffsets, MendsTheLateCameraAndSettles) {
   EXPECT_EQ(r.out.find("a camera was mended: search again"), std::string::npos) << r.out;
   const Rig corrected = ReadRigYaml(dir.File("out_rig.yaml"));
   ASSERT_EQ(corrected.num_cameras(), 5);
-  // Camera 1 back at its true offset (measured: 1 ms off); the others, camera
-  // 2 searched too, as the rig gives them.
+  // Camera 1 back at its true offset, within the estimate's noise on this
+  // half-size render; the others, camera 2 searched too, as the rig gives them.
   EXPECT_NEAR(corrected.cameras[1].time_offset_s, kStaggeredOffsetsS[1], 0.006) << r.out;
   for (int c : {0, 2, 3, 4}) EXPECT_DOUBLE_EQ(corrected.cameras[c].time_offset_s, kStaggeredOffsetsS[c]) << r.out;
   const std::string json = testing::ReadText(dir.File("offsets.json"));
@@ -82,8 +82,9 @@ TEST(PdlvoTimeOffsets, BadInputIsOneLineError) {
   EXPECT_NE(error_of(RunOffsets("--cameras=7")).find("7 is not a camera of the rig"), std::string::npos);
   EXPECT_NE(error_of(RunOffsets("--shifts_ms=0,10")).find("at least three shifts"), std::string::npos);
   EXPECT_NE(error_of(RunOffsets("--shifts_ms=0,-10,10")).find("must increase"), std::string::npos);
-  EXPECT_NE(error_of(RunOffsets("--step=0")).find("at least 1"), std::string::npos);
-  EXPECT_NE(error_of(RunOffsets("--passes=0")).find("at least 1"), std::string::npos);
+  EXPECT_NE(error_of(RunOffsets("--step=0")).find("--step and --gap must be at least 1"), std::string::npos);
+  EXPECT_NE(error_of(RunOffsets("--passes=0")).find("--passes must be at least 1"), std::string::npos);
+  EXPECT_NE(error_of(RunOffsets("--cameras=1,1")).find("1 is given twice"), std::string::npos);
   EXPECT_NE(error_of(RunOffsets("--shifts_ms=-10,10,20")).find("must include 0"), std::string::npos);
   // A reference with no pose near any frame's time.
   dir.Write("far.tum", "1000.0 0 0 0 0 0 0 1\n1000.1 1 0 0 0 0 0 1\n");
