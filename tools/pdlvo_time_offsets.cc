@@ -84,8 +84,6 @@ pdlvo::JsonObjectWriter Report(const pdlvo::RigCamera& camera, const pdlvo::Offs
   json.AddRaw("rmse", numbers(curve.rmse));
   json.AddRaw("first_half_rmse", numbers(curve.first_half_rmse));
   json.AddRaw("second_half_rmse", numbers(curve.second_half_rmse));
-  json.AddRaw("blocks", numbers(curve.blocks));
-  json.AddRaw("pairs_tracked", numbers(curve.pairs_tracked));
   json.AddRaw("pair_rmse", nested(curve.pair_rmse));  // [shift][pair], null where the pair did not track
   json.AddRaw("pair_blocks", nested(curve.pair_blocks));
   const auto add_shift = [&json](const std::string& key, const std::optional<double>& shift) {

@@ -154,8 +154,6 @@ std::vector<OffsetCurve> SearchTimeOffsets(const Dataset& dataset, const Rig& ri
   for (std::size_t c = 0; c < cameras.size(); ++c) {
     curves[c].camera = cameras[c];
     curves[c].shifts_s = options.shifts_s;
-    curves[c].blocks.assign(shifts, 0);
-    curves[c].pairs_tracked.assign(shifts, 0);
     curves[c].pair_rmse.assign(shifts, std::vector<double>(pairs.size(), std::numeric_limits<double>::quiet_NaN()));
     curves[c].pair_blocks.assign(shifts, std::vector<int>(pairs.size(), 0));
   }
@@ -177,8 +175,6 @@ std::vector<OffsetCurve> SearchTimeOffsets(const Dataset& dataset, const Rig& ri
         if (blocks == 0) continue;
         curves[c].pair_rmse[s][p] = result.pair_rmse(camera, camera);
         curves[c].pair_blocks[s][p] = blocks;
-        curves[c].blocks[s] += blocks;
-        ++curves[c].pairs_tracked[s];
       }
     }
     if (progress) progress(static_cast<int>(p) + 1, static_cast<int>(pairs.size()));

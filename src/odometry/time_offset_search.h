@@ -56,11 +56,8 @@ struct OffsetCurve {
   int camera = 0;
   std::vector<double> shifts_s;
   // Per shift: the camera's same-camera RMSE pooled over the pairs that
-  // tracked at every shift (NaN if none did); its blocks and the pairs that
-  // tracked at that shift.
+  // tracked at every shift (NaN if none did).
   std::vector<double> rmse;
-  std::vector<int> blocks;
-  std::vector<int> pairs_tracked;
   // [shift][pair]: the camera's same-camera RMSE and blocks in each pair
   // (NaN and 0 where that pair did not track or the camera had no block).
   std::vector<std::vector<double>> pair_rmse;
