@@ -156,6 +156,7 @@ int main(int argc, char** argv) {
       json.AddInteger("lidar_in_view", static_cast<int64_t>(projections[c].size()));
       json.AddInteger("candidates", stats.candidates[c]);
       json.AddInteger("selected", stats.selected[c]);
+      json.AddInteger("selected_across_lines", stats.selected_across_lines[c]);
       total += stats.selected[c];
       if (std::filesystem::exists(depth_file)) {
         const cv::Mat depth = cv::imread(depth_file, cv::IMREAD_UNCHANGED);

@@ -106,6 +106,7 @@ void ReadSelection(StrictYamlMap& map, SelectionOptions* o) {
   o->neighbour_radius_px = map.GetDoubleInRange("neighbour_radius_px", o->neighbour_radius_px, 0.0, kInf);
   o->neighbour_spacings = map.GetDoubleInRange("neighbour_spacings", o->neighbour_spacings, 0.0, kInf);
   o->min_neighbours = map.GetIntInRange("min_neighbours", o->min_neighbours, 0, kIntMax);
+  o->line_spacings = map.GetDoubleInRange("line_spacings", o->line_spacings, 0.0, kInf);
   o->max_relative_spread = map.GetDoubleInRange("max_relative_spread", o->max_relative_spread, 0.0, kInf);
   // The selection reads a 5x5 neighbourhood, the 8-pixel pattern reaches 2 pixels out.
   o->border_px = map.GetIntInRange("border_px", o->border_px, 2, kIntMax);
@@ -215,6 +216,7 @@ void WriteSelection(const SelectionOptions& o, YAML::Emitter& out) {
   Put(out, "neighbour_radius_px", o.neighbour_radius_px);
   Put(out, "neighbour_spacings", o.neighbour_spacings);
   Put(out, "min_neighbours", o.min_neighbours);
+  Put(out, "line_spacings", o.line_spacings);
   Put(out, "max_relative_spread", o.max_relative_spread);
   Put(out, "border_px", o.border_px);
   Put(out, "saturation", o.saturation);

@@ -219,6 +219,52 @@ Rig OneCameraRig() {
   return rig;
 }
 
+// Scan lines 6 px apart (returns 1 px apart along each), the depth stepping
+// from 10 m to 6 m between the lines at v = 44 and v = 50: those two lines
+// agree along themselves (the 4 px neighbourhood sees only its own line) but
+// not with the line beyond the step. They are taken only to fill the budget.
+TEST(Frontend, PointsThatAgreeAcrossScanLinesComeFirst) {
+  const Rig rig = OneCameraRig();
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> texture(20.0f, 220.0f);
+  ImageF image(rig.cameras[0].intrinsics.height, rig.cameras[0].intrinsics.width);
+  for (int y = 0; y < image.rows; ++y)
+    for (int x = 0; x < image.cols; ++x) image(y, x) = texture(rng);
+  std::vector<std::vector<LidarProjection>> projections(1);
+  for (int v = 8; v <= 92; v += 6)
+    for (int u = 5; u <= 194; ++u)
+      projections[0].push_back({Eigen::Vector2d(u + 0.3, v + 0.2), v <= 44 ? 10.0 : 6.0,
+                                static_cast<int>(projections[0].size())});
+  const auto at_the_step = [](const DepthPoint& p) { return std::abs(p.pixel.y() - 44.2) < 1.0 || std::abs(p.pixel.y() - 50.2) < 1.0; };
+  const auto count = [&](const SelectionOptions& options, SelectionStats* stats) {
+    const std::vector<DepthPoint> points = SelectPoints({image}, rig, projections, options, stats);
+    return std::make_pair(static_cast<int>(points.size()),
+                          static_cast<int>(std::count_if(points.begin(), points.end(), at_the_step)));
+  };
+  SelectionOptions options;
+  options.target_total = 300;
+  SelectionStats stats;
+  const auto [preferred, preferred_at_step] = count(options, &stats);
+  EXPECT_EQ(preferred, 300);
+  EXPECT_EQ(preferred_at_step, 0);
+  EXPECT_EQ(stats.selected_across_lines[0], 300);
+  const int candidates = stats.candidates[0];
+  ASSERT_GT(candidates, 600);
+
+  options.line_spacings = 0.0;  // no preference: the step's lines get their share
+  const auto [plain, plain_at_step] = count(options, &stats);
+  EXPECT_EQ(plain, 300);
+  EXPECT_GT(plain_at_step, 300 / 15);
+  EXPECT_EQ(stats.selected_across_lines[0], 300);
+
+  options.line_spacings = 1.5;  // a budget for every candidate takes the step's lines too
+  options.target_total = candidates;
+  const auto [all, all_at_step] = count(options, &stats);
+  EXPECT_EQ(all, candidates);
+  EXPECT_GT(all_at_step, candidates / 15);
+  EXPECT_EQ(stats.selected_across_lines[0], all - all_at_step);
+}
+
 TEST(Frontend, NearSurfaceWinsBehindAPole) {
   // A wall at x = 10 m and a pole (0.2 m wide) at x = 3 m in front of it.
   LidarScan scan;

@@ -52,25 +52,29 @@ cv::Mat1f BlockMedians(const ImageF& magnitude, const cv::Mat& mask, int block_s
   return medians;
 }
 
-// The median distance (pixels) from a projection to its nearest other one,
-// over an even sample of at most 500 projections; searched within 12 pixels
-// (12 where none is nearer), which keeps the search cheap in dense images.
-double MedianProjectionSpacing(const std::vector<LidarProjection>& projections, int width, int height) {
-  constexpr int kCell = 12;
+// The median distance (pixels) from a projection to its nearest other one
+// (with `across_lines`: the nearest one more above or below it than beside
+// it), over an even sample of at most 500 projections; searched within
+// `cell` pixels (`cell` where none is nearer), which keeps the search cheap
+// in dense images.
+double MedianProjectionSpacing(const std::vector<LidarProjection>& projections, int width, int height, int cell,
+                               bool across_lines) {
   constexpr int kSample = 500;
-  if (projections.size() < 2) return kCell;
-  const PixelBuckets buckets(width, height, kCell, static_cast<int>(projections.size()),
+  if (projections.size() < 2) return cell;
+  const PixelBuckets buckets(width, height, cell, static_cast<int>(projections.size()),
                              [&projections](int k) { return projections[k].pixel; });
   const int step = std::max<int>(1, static_cast<int>(projections.size()) / kSample);
   std::vector<double> nearest;
   for (int k = 0; k < static_cast<int>(projections.size()); k += step) {
     const Eigen::Vector2d& p = projections[k].pixel;
-    double best = kCell * kCell;
+    double best = static_cast<double>(cell) * cell;
     const int bx = buckets.CellX(p.x()), by = buckets.CellY(p.y());
     for (int y = std::max(0, by - 1); y <= std::min(buckets.grid_height() - 1, by + 1); ++y)
       for (int x = std::max(0, bx - 1); x <= std::min(buckets.grid_width() - 1, bx + 1); ++x)
-        for (const int* j = buckets.begin(x, y); j != buckets.end(x, y); ++j)
-          if (*j != k) best = std::min(best, (projections[*j].pixel - p).squaredNorm());
+        for (const int* j = buckets.begin(x, y); j != buckets.end(x, y); ++j) {
+          const Eigen::Vector2d d = projections[*j].pixel - p;
+          if (*j != k && (!across_lines || std::abs(d.y()) > std::abs(d.x()))) best = std::min(best, d.squaredNorm());
+        }
     nearest.push_back(std::sqrt(best));
   }
   std::nth_element(nearest.begin(), nearest.begin() + nearest.size() / 2, nearest.end());
@@ -80,6 +84,7 @@ double MedianProjectionSpacing(const std::vector<LidarProjection>& projections, 
 struct Candidate {
   Eigen::Vector2d pixel;
   double depth, gradient;
+  bool across_lines;  // the depth agrees with the scan lines above and below too
 };
 
 // Candidates of one camera that pass the gradient, saturation, mask and depth
@@ -117,9 +122,12 @@ std::vector<Candidate> FindCandidates(const ImageF& image, const cv::Mat& mask,
   // Buckets of projections for the neighbourhood test, whose radius grows
   // where the scan is sparse in this image (a narrow lens sees the LiDAR's
   // rings and firings many pixels apart).
-  const double r = std::max(options.neighbour_radius_px,
-                            options.neighbour_spacings * MedianProjectionSpacing(projections, image.cols, image.rows));
-  const int cell = std::max(1, static_cast<int>(std::ceil(r)));
+  const double spacing = MedianProjectionSpacing(projections, image.cols, image.rows, 12, false);
+  const double r = std::max(options.neighbour_radius_px, options.neighbour_spacings * spacing);
+  // The wider neighbourhood of the preference reaches the lines above and below.
+  const double line_spacing = MedianProjectionSpacing(projections, image.cols, image.rows, 24, true);
+  const double r_lines = std::max(r, options.line_spacings * line_spacing);
+  const int cell = std::max(1, static_cast<int>(std::ceil(r_lines)));
   const PixelBuckets buckets(image.cols, image.rows, cell, static_cast<int>(projections.size()),
                              [&projections](int k) { return projections[k].pixel; });
   const int gw = buckets.grid_width(), gh = buckets.grid_height();
@@ -140,22 +148,30 @@ std::vector<Candidate> FindCandidates(const ImageF& image, const cv::Mat& mask,
         unusable = image(y, x) >= options.saturation || (!mask.empty() && mask.at<uint8_t>(y, x) == 0);
       }
     if (unusable) continue;
-    double lo = p.depth, hi = p.depth;
-    int neighbours = 0;
+    double lo = p.depth, hi = p.depth, lo_lines = p.depth, hi_lines = p.depth;
+    int neighbours = 0, neighbours_lines = 0;
     const int bx = buckets.CellX(u), by = buckets.CellY(v);
     for (int y = std::max(0, by - 1); y <= std::min(gh - 1, by + 1); ++y) {
       for (int x = std::max(0, bx - 1); x <= std::min(gw - 1, bx + 1); ++x) {
         for (const int* jp = buckets.begin(x, y); jp != buckets.end(x, y); ++jp) {
           const int j = *jp;
-          if (j == k || (projections[j].pixel - p.pixel).squaredNorm() > r * r) continue;
+          const double d2 = (projections[j].pixel - p.pixel).squaredNorm();
+          if (j == k || d2 > r_lines * r_lines) continue;
+          ++neighbours_lines;
+          lo_lines = std::min(lo_lines, projections[j].depth);
+          hi_lines = std::max(hi_lines, projections[j].depth);
+          if (d2 > r * r) continue;
           ++neighbours;
           lo = std::min(lo, projections[j].depth);
           hi = std::max(hi, projections[j].depth);
         }
       }
     }
-    if (neighbours < options.min_neighbours || (hi - lo) > options.max_relative_spread * lo) continue;
-    out.push_back({p.pixel, p.depth, g});
+    const auto agree = [&options](int count, double near, double far) {
+      return count >= options.min_neighbours && far - near <= options.max_relative_spread * near;
+    };
+    if (!agree(neighbours, lo, hi)) continue;
+    out.push_back({p.pixel, p.depth, g, agree(neighbours_lines, lo_lines, hi_lines)});
   }
   return out;
 }
@@ -200,6 +216,20 @@ std::vector<Candidate> Spread(std::vector<Candidate> candidates, int quota, int 
   return kept;
 }
 
+// At most `quota` candidates: those that agree across scan lines spread over
+// the image first, the others spread over it to fill what is left. Where the
+// quota takes every candidate they stay in their order.
+std::vector<Candidate> AcrossLinesFirst(const std::vector<Candidate>& candidates, int quota, int width, int height) {
+  if (static_cast<int>(candidates.size()) <= quota) return candidates;
+  std::vector<Candidate> agreeing, others;
+  for (const Candidate& k : candidates) (k.across_lines ? agreeing : others).push_back(k);
+  std::vector<Candidate> kept = Spread(std::move(agreeing), quota, width, height);
+  const int left = quota - static_cast<int>(kept.size());
+  if (left > 0)
+    for (const Candidate& k : Spread(std::move(others), left, width, height)) kept.push_back(k);
+  return kept;
+}
+
 }  // namespace
 
 std::vector<int> ShareBudget(const std::vector<int>& candidates, int total) {
@@ -241,12 +271,16 @@ std::vector<DepthPoint> SelectPoints(const std::vector<ImageF>& images, const Ri
   if (stats != nullptr) {
     stats->candidates = counts;
     stats->selected.assign(n, 0);
+    stats->selected_across_lines.assign(n, 0);
   }
   for (int c = 0; c < n; ++c) {
     const PinholeCamera& K = rig.cameras[c].intrinsics;
-    for (const Candidate& k : Spread(candidates[c], quota[c], K.width, K.height)) {
+    for (const Candidate& k : AcrossLinesFirst(candidates[c], quota[c], K.width, K.height)) {
       points.push_back(DepthPoint{c, k.pixel, k.depth, k.gradient, DepthSource::kLidarPoint});
-      if (stats != nullptr) ++stats->selected[c];
+      if (stats != nullptr) {
+        ++stats->selected[c];
+        stats->selected_across_lines[c] += k.across_lines ? 1 : 0;
+      }
     }
   }
   std::vector<cv::Size> sizes;

@@ -5,7 +5,8 @@
 // no depth is interpolated) where the image gradient exceeds an adaptive
 // threshold (the median gradient of the surrounding block plus a constant, as
 // DSO does), whose LiDAR neighbours agree on the depth (no depth
-// discontinuity), and whose pattern is not saturated. A budget for the whole
+// discontinuity), and whose pattern is not saturated. Candidates whose depth
+// also agrees with the scan lines above and below are taken first. A budget for the whole
 // rig is shared among the cameras by their number of candidates (a blinded or
 // textureless camera gives its share to the others), and within a camera the
 // points are spread over the image by keeping the strongest candidate per
@@ -30,6 +31,15 @@ struct SelectionOptions {
   // 4 pixels no point had two neighbours.
   double neighbour_spacings = 1.5;
   int min_neighbours = 2;
+  // Candidates whose depth agrees (the same spread test) out to this many
+  // times the spacing of the camera's scan lines (the median distance from a
+  // projection to the nearest one more above or below it than beside it) are
+  // taken first, the others only to fill the budget; 0: no preference. A
+  // spinning LiDAR's returns lie close along a line and far between lines
+  // (the HDL-32E at 616 px: 0.7 and 5 px), so the test above sees only the
+  // point's own line and misses depth changes between lines; on full-size
+  // campus_evening those points made the path 0.5% short (docs/measurements.md).
+  double line_spacings = 1.5;
   // (max - min) / min depth of the neighbourhood. Measured (docs/measurements.md): 0.02
   // keeps a tenth of the points, 0.2 lets 3.6% outliers through on campus_day.
   double max_relative_spread = 0.05;
@@ -48,6 +58,7 @@ struct SelectionOptions {
 struct SelectionStats {
   std::vector<int> candidates;  // per camera
   std::vector<int> selected;    // per camera
+  std::vector<int> selected_across_lines;  // per camera: of `selected`, those that agree across scan lines
 };
 
 // `images` are the level-0 images of the rig's cameras (an empty image: the
