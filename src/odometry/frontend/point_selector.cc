@@ -119,19 +119,40 @@ std::vector<Candidate> FindCandidates(const ImageF& image, const cv::Mat& mask,
   const cv::Mat1f medians = BlockMedians(magnitude, mask, bs, wanted);
   const ImageSampler sample_gradient(magnitude);
 
-  // Buckets of projections for the neighbourhood test, whose radius grows
-  // where the scan is sparse in this image (a narrow lens sees the LiDAR's
-  // rings and firings many pixels apart).
+  // The neighbourhood test's radius grows where the scan is sparse in this
+  // image (a narrow lens sees the LiDAR's rings and firings many pixels
+  // apart); the preference's wider one reaches the lines above and below.
   const double spacing = MedianProjectionSpacing(projections, image.cols, image.rows, 12, false);
-  const double r = std::max(options.neighbour_radius_px, options.neighbour_spacings * spacing);
-  // The wider neighbourhood of the preference reaches the lines above and below.
   const double line_spacing = MedianProjectionSpacing(projections, image.cols, image.rows, 24, true);
+  const double r = std::max(options.neighbour_radius_px, options.neighbour_spacings * spacing);
   const double r_lines = std::max(r, options.line_spacings * line_spacing);
-  const int cell = std::max(1, static_cast<int>(std::ceil(r_lines)));
-  const PixelBuckets buckets(image.cols, image.rows, cell, static_cast<int>(projections.size()),
-                             [&projections](int k) { return projections[k].pixel; });
-  const int gw = buckets.grid_width(), gh = buckets.grid_height();
-  for (int k = 0; k < static_cast<int>(projections.size()); ++k) {
+  const auto pixel_of = [&projections](int k) { return projections[k].pixel; };
+  const int count = static_cast<int>(projections.size());
+  const PixelBuckets buckets(image.cols, image.rows, std::max(1, static_cast<int>(std::ceil(r))), count, pixel_of);
+  const PixelBuckets line_buckets(image.cols, image.rows, std::max(1, static_cast<int>(std::ceil(r_lines))),
+                                  r_lines > r ? count : 0, pixel_of);
+  // Whether the projections within `radius` of projection k (the buckets'
+  // cell at least that size) are enough and agree with it on the depth.
+  const auto agree = [&](const PixelBuckets& grid, double radius, int k) {
+    const LidarProjection& p = projections[k];
+    double lo = p.depth, hi = p.depth;
+    int neighbours = 0;
+    const int bx = grid.CellX(p.pixel.x()), by = grid.CellY(p.pixel.y());
+    for (int y = std::max(0, by - 1); y <= std::min(grid.grid_height() - 1, by + 1); ++y) {
+      for (int x = std::max(0, bx - 1); x <= std::min(grid.grid_width() - 1, bx + 1); ++x) {
+        for (const int* jp = grid.begin(x, y); jp != grid.end(x, y); ++jp) {
+          const int j = *jp;
+          if (j == k || (projections[j].pixel - p.pixel).squaredNorm() > radius * radius) continue;
+          ++neighbours;
+          lo = std::min(lo, projections[j].depth);
+          hi = std::max(hi, projections[j].depth);
+          if (hi - lo > options.max_relative_spread * lo) return false;
+        }
+      }
+    }
+    return neighbours >= options.min_neighbours;
+  };
+  for (int k = 0; k < count; ++k) {
     const LidarProjection& p = projections[k];
     if (!inside(p)) continue;
     const double u = p.pixel.x(), v = p.pixel.y();
@@ -147,31 +168,8 @@ std::vector<Candidate> FindCandidates(const ImageF& image, const cv::Mat& mask,
         const int y = static_cast<int>(v) + dy, x = static_cast<int>(u) + dx;
         unusable = image(y, x) >= options.saturation || (!mask.empty() && mask.at<uint8_t>(y, x) == 0);
       }
-    if (unusable) continue;
-    double lo = p.depth, hi = p.depth, lo_lines = p.depth, hi_lines = p.depth;
-    int neighbours = 0, neighbours_lines = 0;
-    const int bx = buckets.CellX(u), by = buckets.CellY(v);
-    for (int y = std::max(0, by - 1); y <= std::min(gh - 1, by + 1); ++y) {
-      for (int x = std::max(0, bx - 1); x <= std::min(gw - 1, bx + 1); ++x) {
-        for (const int* jp = buckets.begin(x, y); jp != buckets.end(x, y); ++jp) {
-          const int j = *jp;
-          const double d2 = (projections[j].pixel - p.pixel).squaredNorm();
-          if (j == k || d2 > r_lines * r_lines) continue;
-          ++neighbours_lines;
-          lo_lines = std::min(lo_lines, projections[j].depth);
-          hi_lines = std::max(hi_lines, projections[j].depth);
-          if (d2 > r * r) continue;
-          ++neighbours;
-          lo = std::min(lo, projections[j].depth);
-          hi = std::max(hi, projections[j].depth);
-        }
-      }
-    }
-    const auto agree = [&options](int count, double near, double far) {
-      return count >= options.min_neighbours && far - near <= options.max_relative_spread * near;
-    };
-    if (!agree(neighbours, lo, hi)) continue;
-    out.push_back({p.pixel, p.depth, g, agree(neighbours_lines, lo_lines, hi_lines)});
+    if (unusable || !agree(buckets, r, k)) continue;
+    out.push_back({p.pixel, p.depth, g, r_lines <= r || agree(line_buckets, r_lines, k)});
   }
   return out;
 }
