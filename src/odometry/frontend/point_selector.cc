@@ -52,33 +52,42 @@ cv::Mat1f BlockMedians(const ImageF& magnitude, const cv::Mat& mask, int block_s
   return medians;
 }
 
-// The median distance (pixels) from a projection to its nearest other one
-// (with `across_lines`: the nearest one more above or below it than beside
-// it), over an even sample of at most 500 projections; searched within
-// `cell` pixels (`cell` where none is nearer), which keeps the search cheap
-// in dense images.
-double MedianProjectionSpacing(const std::vector<LidarProjection>& projections, int width, int height, int cell,
-                               bool across_lines) {
+struct ProjectionSpacings {
+  double nearest;      // to the nearest other projection
+  double across_lines; // to the nearest one more above or below than beside: the scan lines' spacing
+};
+
+// The median distances (pixels) from a projection to its neighbours, over an
+// even sample of at most 500 projections; searched within 12 pixels (12
+// where none is nearer), which keeps the search cheap in dense images.
+ProjectionSpacings MedianProjectionSpacings(const std::vector<LidarProjection>& projections, int width, int height) {
+  constexpr int kCell = 12;
   constexpr int kSample = 500;
-  if (projections.size() < 2) return cell;
-  const PixelBuckets buckets(width, height, cell, static_cast<int>(projections.size()),
+  if (projections.size() < 2) return {kCell, kCell};
+  const PixelBuckets buckets(width, height, kCell, static_cast<int>(projections.size()),
                              [&projections](int k) { return projections[k].pixel; });
   const int step = std::max<int>(1, static_cast<int>(projections.size()) / kSample);
-  std::vector<double> nearest;
+  std::vector<double> nearest, across_lines;
   for (int k = 0; k < static_cast<int>(projections.size()); k += step) {
     const Eigen::Vector2d& p = projections[k].pixel;
-    double best = static_cast<double>(cell) * cell;
+    double best = kCell * kCell, best_across = kCell * kCell;
     const int bx = buckets.CellX(p.x()), by = buckets.CellY(p.y());
     for (int y = std::max(0, by - 1); y <= std::min(buckets.grid_height() - 1, by + 1); ++y)
       for (int x = std::max(0, bx - 1); x <= std::min(buckets.grid_width() - 1, bx + 1); ++x)
         for (const int* j = buckets.begin(x, y); j != buckets.end(x, y); ++j) {
+          if (*j == k) continue;
           const Eigen::Vector2d d = projections[*j].pixel - p;
-          if (*j != k && (!across_lines || std::abs(d.y()) > std::abs(d.x()))) best = std::min(best, d.squaredNorm());
+          best = std::min(best, d.squaredNorm());
+          if (std::abs(d.y()) > std::abs(d.x())) best_across = std::min(best_across, d.squaredNorm());
         }
     nearest.push_back(std::sqrt(best));
+    across_lines.push_back(std::sqrt(best_across));
   }
-  std::nth_element(nearest.begin(), nearest.begin() + nearest.size() / 2, nearest.end());
-  return nearest[nearest.size() / 2];
+  const auto median = [](std::vector<double>& v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  return {median(nearest), median(across_lines)};
 }
 
 struct Candidate {
@@ -122,10 +131,9 @@ std::vector<Candidate> FindCandidates(const ImageF& image, const cv::Mat& mask,
   // The neighbourhood test's radius grows where the scan is sparse in this
   // image (a narrow lens sees the LiDAR's rings and firings many pixels
   // apart); the preference's wider one reaches the lines above and below.
-  const double spacing = MedianProjectionSpacing(projections, image.cols, image.rows, 12, false);
-  const double line_spacing = MedianProjectionSpacing(projections, image.cols, image.rows, 24, true);
-  const double r = std::max(options.neighbour_radius_px, options.neighbour_spacings * spacing);
-  const double r_lines = std::max(r, options.line_spacings * line_spacing);
+  const ProjectionSpacings spacings = MedianProjectionSpacings(projections, image.cols, image.rows);
+  const double r = std::max(options.neighbour_radius_px, options.neighbour_spacings * spacings.nearest);
+  const double r_lines = std::max(r, options.line_spacings * spacings.across_lines);
   const auto pixel_of = [&projections](int k) { return projections[k].pixel; };
   const int count = static_cast<int>(projections.size());
   const PixelBuckets buckets(image.cols, image.rows, std::max(1, static_cast<int>(std::ceil(r))), count, pixel_of);
