@@ -236,7 +236,7 @@ TEST(Frontend, PointsThatAgreeAcrossScanLinesComeFirst) {
       projections[0].push_back({Eigen::Vector2d(u + 0.3, v + 0.2), v <= 44 ? 10.0 : 6.0,
                                 static_cast<int>(projections[0].size())});
   const auto at_the_step = [](const DepthPoint& p) { return std::abs(p.pixel.y() - 44.2) < 1.0 || std::abs(p.pixel.y() - 50.2) < 1.0; };
-  const auto count = [&](const SelectionOptions& options, SelectionStats* stats) {
+  const auto select_and_count_at_step = [&](const SelectionOptions& options, SelectionStats* stats) {
     const std::vector<DepthPoint> points = SelectPoints({image}, rig, projections, options, stats);
     return std::make_pair(static_cast<int>(points.size()),
                           static_cast<int>(std::count_if(points.begin(), points.end(), at_the_step)));
@@ -244,7 +244,7 @@ TEST(Frontend, PointsThatAgreeAcrossScanLinesComeFirst) {
   SelectionOptions options;
   options.target_total = 300;
   SelectionStats stats;
-  const auto [preferred, preferred_at_step] = count(options, &stats);
+  const auto [preferred, preferred_at_step] = select_and_count_at_step(options, &stats);
   EXPECT_EQ(preferred, 300);
   EXPECT_EQ(preferred_at_step, 0);
   EXPECT_EQ(stats.selected_across_lines[0], 300);
@@ -252,17 +252,24 @@ TEST(Frontend, PointsThatAgreeAcrossScanLinesComeFirst) {
   ASSERT_GT(candidates, 600);
 
   options.line_spacings = 0.0;  // no preference: the step's lines get their share
-  const auto [plain, plain_at_step] = count(options, &stats);
+  const auto [plain, plain_at_step] = select_and_count_at_step(options, &stats);
   EXPECT_EQ(plain, 300);
   EXPECT_GT(plain_at_step, 300 / 15);
   EXPECT_EQ(stats.selected_across_lines[0], 300);
 
   options.line_spacings = 1.5;  // a budget for every candidate takes the step's lines too
   options.target_total = candidates;
-  const auto [all, all_at_step] = count(options, &stats);
+  const auto [all, all_at_step] = select_and_count_at_step(options, &stats);
   EXPECT_EQ(all, candidates);
   EXPECT_GT(all_at_step, candidates / 15);
   EXPECT_EQ(stats.selected_across_lines[0], all - all_at_step);
+
+  const int agreeing = all - all_at_step;  // a budget for those and 20 more: the step's lines give the 20
+  options.target_total = agreeing + 20;
+  const auto [filled, filled_at_step] = select_and_count_at_step(options, &stats);
+  EXPECT_EQ(filled, agreeing + 20);
+  EXPECT_EQ(filled_at_step, 20);
+  EXPECT_EQ(stats.selected_across_lines[0], agreeing);
 }
 
 TEST(Frontend, NearSurfaceWinsBehindAPole) {

@@ -53,13 +53,14 @@ cv::Mat1f BlockMedians(const ImageF& magnitude, const cv::Mat& mask, int block_s
 }
 
 struct ProjectionSpacings {
-  double nearest;      // to the nearest other projection
-  double across_lines; // to the nearest one more above or below than beside: the scan lines' spacing
+  double nearest;       // to the nearest other projection
+  double line_spacing;  // to the nearest one more above or below than beside: the scan lines' spacing
 };
 
-// The median distances (pixels) from a projection to its neighbours, over an
-// even sample of at most 500 projections; searched within 12 pixels (12
-// where none is nearer), which keeps the search cheap in dense images.
+// The median distances (pixels) from a projection to its neighbours, over
+// every step-th projection (500 to 999 of them where there are more);
+// searched within 12 pixels (12 where none is nearer), which keeps the
+// search cheap in dense images.
 ProjectionSpacings MedianProjectionSpacings(const std::vector<LidarProjection>& projections, int width, int height) {
   constexpr int kCell = 12;
   constexpr int kSample = 500;
@@ -67,7 +68,7 @@ ProjectionSpacings MedianProjectionSpacings(const std::vector<LidarProjection>& 
   const PixelBuckets buckets(width, height, kCell, static_cast<int>(projections.size()),
                              [&projections](int k) { return projections[k].pixel; });
   const int step = std::max<int>(1, static_cast<int>(projections.size()) / kSample);
-  std::vector<double> nearest, across_lines;
+  std::vector<double> nearest, line_spacings;
   for (int k = 0; k < static_cast<int>(projections.size()); k += step) {
     const Eigen::Vector2d& p = projections[k].pixel;
     double best = kCell * kCell, best_across = kCell * kCell;
@@ -81,19 +82,19 @@ ProjectionSpacings MedianProjectionSpacings(const std::vector<LidarProjection>& 
           if (std::abs(d.y()) > std::abs(d.x())) best_across = std::min(best_across, d.squaredNorm());
         }
     nearest.push_back(std::sqrt(best));
-    across_lines.push_back(std::sqrt(best_across));
+    line_spacings.push_back(std::sqrt(best_across));
   }
   const auto median = [](std::vector<double>& v) {
     std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
     return v[v.size() / 2];
   };
-  return {median(nearest), median(across_lines)};
+  return {median(nearest), median(line_spacings)};
 }
 
 struct Candidate {
   Eigen::Vector2d pixel;
   double depth, gradient;
-  bool across_lines;  // the depth agrees with the scan lines above and below too
+  bool agrees_across_lines;  // the depth agrees with the scan lines above and below too
 };
 
 // Candidates of one camera that pass the gradient, saturation, mask and depth
@@ -132,11 +133,15 @@ std::vector<Candidate> FindCandidates(const ImageF& image, const cv::Mat& mask,
   // image (a narrow lens sees the LiDAR's rings and firings many pixels
   // apart); the preference's wider one reaches the lines above and below.
   const ProjectionSpacings spacings = MedianProjectionSpacings(projections, image.cols, image.rows);
-  const double r = std::max(options.neighbour_radius_px, options.neighbour_spacings * spacings.nearest);
-  const double r_lines = std::max(r, options.line_spacings * spacings.across_lines);
+  // Neither reaches beyond the image (a huge setting would only slow the search).
+  const double r_max = std::max(image.cols, image.rows);
+  const double r = std::min(r_max, std::max(options.neighbour_radius_px, options.neighbour_spacings * spacings.nearest));
+  const double r_lines = std::min(r_max, std::max(r, options.line_spacings * spacings.line_spacing));
   const auto pixel_of = [&projections](int k) { return projections[k].pixel; };
   const int count = static_cast<int>(projections.size());
   const PixelBuckets buckets(image.cols, image.rows, std::max(1, static_cast<int>(std::ceil(r))), count, pixel_of);
+  // Where the wider radius is the narrow one, every candidate agrees across
+  // lines and the wider buckets stay empty.
   const PixelBuckets line_buckets(image.cols, image.rows, std::max(1, static_cast<int>(std::ceil(r_lines))),
                                   r_lines > r ? count : 0, pixel_of);
   // Whether the projections within `radius` of projection k (the buckets'
@@ -228,7 +233,7 @@ std::vector<Candidate> Spread(std::vector<Candidate> candidates, int quota, int 
 std::vector<Candidate> AcrossLinesFirst(const std::vector<Candidate>& candidates, int quota, int width, int height) {
   if (static_cast<int>(candidates.size()) <= quota) return candidates;
   std::vector<Candidate> agreeing, others;
-  for (const Candidate& k : candidates) (k.across_lines ? agreeing : others).push_back(k);
+  for (const Candidate& k : candidates) (k.agrees_across_lines ? agreeing : others).push_back(k);
   std::vector<Candidate> kept = Spread(std::move(agreeing), quota, width, height);
   const int left = quota - static_cast<int>(kept.size());
   if (left > 0)
@@ -285,7 +290,7 @@ std::vector<DepthPoint> SelectPoints(const std::vector<ImageF>& images, const Ri
       points.push_back(DepthPoint{c, k.pixel, k.depth, k.gradient, DepthSource::kLidarPoint});
       if (stats != nullptr) {
         ++stats->selected[c];
-        stats->selected_across_lines[c] += k.across_lines ? 1 : 0;
+        stats->selected_across_lines[c] += k.agrees_across_lines ? 1 : 0;
       }
     }
   }

@@ -5,12 +5,13 @@
 // no depth is interpolated) where the image gradient exceeds an adaptive
 // threshold (the median gradient of the surrounding block plus a constant, as
 // DSO does), whose LiDAR neighbours agree on the depth (no depth
-// discontinuity), and whose pattern is not saturated. Candidates whose depth
-// also agrees with the scan lines above and below are taken first. A budget for the whole
+// discontinuity), and whose pattern is not saturated. A budget for the whole
 // rig is shared among the cameras by their number of candidates (a blinded or
-// textureless camera gives its share to the others), and within a camera the
-// points are spread over the image by keeping the strongest candidate per
-// grid cell, with the cell size chosen to meet the camera's quota.
+// textureless camera gives its share to the others). Within a camera the
+// candidates whose depth also agrees with the scan lines above and below are
+// spread over the image first, by keeping the strongest candidate per grid
+// cell with the cell size chosen to meet the camera's quota; the others fill
+// what is left of it the same way.
 #include <vector>
 
 #include "camera/depth_point.h"
@@ -33,12 +34,13 @@ struct SelectionOptions {
   int min_neighbours = 2;
   // Candidates whose depth agrees (the same spread test) out to this many
   // times the spacing of the camera's scan lines (the median distance from a
-  // projection to the nearest one more above or below it than beside it) are
-  // taken first, the others only to fill the budget; 0: no preference. A
-  // spinning LiDAR's returns lie close along a line and far between lines
-  // (the HDL-32E at 616 px: 0.7 and 5 px), so the test above sees only the
-  // point's own line and misses depth changes between lines; on full-size
-  // campus_evening those points made the path 0.5% short (docs/measurements.md).
+  // projection to the nearest one more above or below it than beside it,
+  // searched within 12 px: at most 12) are taken first, the others only to
+  // fill the budget; 0: no preference. A spinning LiDAR's returns lie close
+  // along a line and far between lines (the HDL-32E at 616 px: 0.7 and 5 px),
+  // so the test above sees only the point's own line and misses depth changes
+  // between lines; on full-size campus_evening those points left the path
+  // 0.45% short, 0.16% with them last (docs/measurements.md).
   double line_spacings = 1.5;
   // (max - min) / min depth of the neighbourhood. Measured (docs/measurements.md): 0.02
   // keeps a tenth of the points, 0.2 lets 3.6% outliers through on campus_day.
@@ -58,7 +60,10 @@ struct SelectionOptions {
 struct SelectionStats {
   std::vector<int> candidates;  // per camera
   std::vector<int> selected;    // per camera
-  std::vector<int> selected_across_lines;  // per camera: of `selected`, those that agree across scan lines
+  // Per camera: of `selected`, those that agree across scan lines (all of
+  // them where the wider test is no wider than the narrow one:
+  // line_spacings 0, or scan lines closer than the narrow radius allows).
+  std::vector<int> selected_across_lines;
 };
 
 // `images` are the level-0 images of the rig's cameras (an empty image: the
