@@ -114,6 +114,7 @@ int main(int argc, char** argv) {
       "Prints each camera's RMSE per shift and the offset where a parabola through the lowest RMSE and its\n"
       "two neighbours has its minimum; mends the camera whose RMSE falls most (--passes: search again after it).",
       {__FILE__, pdlvo::tools::DatasetFlagsSource()});
+  pdlvo::tools::ReuseFreedMemory();  // every track allocates and frees the same megabytes
   return pdlvo::tools::RunTool("pdlvo_time_offsets", [] {
     if (FLAGS_sequence.empty()) throw pdlvo::InputError("--sequence is required (see --help)");
     if (FLAGS_step < 1 || FLAGS_gap < 1) throw pdlvo::InputError("--step and --gap must be at least 1");

@@ -8,7 +8,10 @@
 // one pair under many rigs (pdlvo_time_offsets).
 #include <Eigen/Geometry>
 
+#include <vector>
+
 #include "camera/rig.h"
+#include "image/image_pyramid.h"
 #include "io/frame.h"
 #include "odometry/odometry.h"
 #include "problems/tracking_problem.h"
@@ -33,5 +36,12 @@ struct FramePairMotion {
 TrackingResult TrackFramePair(const Rig& rig, const Frame& keyframe, const Frame& frame,
                               const FramePairMotion& motion, const Eigen::Isometry3d& init,
                               const OdometryOptions& options, bool guesses = false);
+
+// The same with the frames' pyramids (BuildPyramids with options.pyramid)
+// given: they do not depend on the rig, so one pair tracked under many rigs
+// builds them once.
+TrackingResult TrackFramePair(const Rig& rig, const Frame& keyframe, const std::vector<ImagePyramid>& keyframe_pyramids,
+                              const std::vector<ImagePyramid>& frame_pyramids, const FramePairMotion& motion,
+                              const Eigen::Isometry3d& init, const OdometryOptions& options, bool guesses = false);
 
 }  // namespace pdlvo

@@ -159,9 +159,12 @@ std::vector<OffsetCurve> SearchTimeOffsets(const Dataset& dataset, const Rig& ri
   }
   for (std::size_t p = 0; p < pairs.size(); ++p) {
     const Frame keyframe = dataset.ReadFrame(pairs[p].keyframe);
-    const Frame frame = dataset.ReadFrame(pairs[p].frame);
+    const std::vector<ImagePyramid> keyframe_pyramids = BuildPyramids(keyframe.images, options.odometry.pyramid);
+    const std::vector<ImagePyramid> frame_pyramids =
+        BuildPyramids(dataset.ReadFrame(pairs[p].frame).images, options.odometry.pyramid);
     const auto track = [&](const Rig& r) {
-      return TrackFramePair(r, keyframe, frame, pairs[p].motion, pairs[p].T_cur_kf, options.odometry);
+      return TrackFramePair(r, keyframe, keyframe_pyramids, frame_pyramids, pairs[p].motion, pairs[p].T_cur_kf,
+                            options.odometry);
     };
     std::optional<TrackingResult> unshifted;  // the same for every camera
     for (std::size_t c = 0; c < cameras.size(); ++c) {
